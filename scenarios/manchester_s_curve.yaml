@@ -14,13 +14,17 @@ contact:
   wheel: S1002                                # Table 8
   youngs_modulus: 210 GPa                     # steel
   poisson: 0.28                               # steel
-  normal_damping: 1.0                         # [s/m] Hunt-Crossley c of N = K p^1.5 (1 + c p')
+  normal_damping: 10 s/m                      # Hunt-Crossley c of N = K p^1.5 (1 + c p'): with the track
+                                              # rigid, it stands for the track's damping too. About 0.25
+                                              # of critical for the wheelset bounce (1500 rad/s) at the
+                                              # static load; with 1 s/m (0.025) the leading wheelset
+                                              # bounces after the flange impact (Q 0-550 kN)
 run:
   duration: 19 s                              # Table 8; 211 m at 40 km/h: the rear wheelset ends at
                                               # s = 211 m (the track continues straight beyond 214 m)
   start: auto                                 # the rear wheelset at s = 0 (vehicle centre at 10.78 m)
   initial_lateral_displacement: 0 mm
-solver: {method: BDF, rtol: 1.0e-4, max_step: 10 ms, output_step: 10 ms}
+solver: {method: RK45, rtol: 1.0e-4, max_step: 10 ms, output_step: 10 ms}   # simulation.py: why explicit
 derailment: {flange_margin: 0.5 mm, wheel_lift_time: 50 ms}
 outputs:
   folder: results/manchester_s_curve          # relative to the working folder; _2, _3 ... if it exists

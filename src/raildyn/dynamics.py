@@ -150,7 +150,12 @@ class WheelRailSettings:
     friction: float = 0.4
     youngs_modulus: float = YOUNGS_MODULUS_STEEL
     poisson: float = POISSON_STEEL
-    normal_damping: float = 1.0  # Hunt-Crossley coefficient relative to K: N = K p^1.5 (1 + c p') [s/m]
+    #: Hunt-Crossley coefficient c of N = K p^1.5 (1 + c p') [s/m]. The track is rigid, so c also
+    #: stands for the track's own damping: 10 s/m is about 0.25 of critical for the wheelset bounce
+    #: on the Hertz springs (about 1500 rad/s) at a 55 kN wheel load. With 1 s/m (0.025 of critical)
+    #: the Manchester Wagon's leading wheelset bounces after its flange impact at the S-curve's
+    #: entry (Q between 0 and 550 kN); with 10 s/m Q peaks at 115 kN and settles within 0.1 s.
+    normal_damping: float = 10.0
 
 
 class VehicleModel:

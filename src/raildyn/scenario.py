@@ -24,8 +24,8 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
                               # extension) relative to this file; default S1002
       youngs_modulus: 210 GPa # Young's modulus of wheel and rail, > 0; default steel's
       poisson: 0.28           # Poisson's ratio in [0, 0.5); default steel's
-      normal_damping: 1.0     # Hunt-Crossley coefficient c of N = K p^1.5 (1 + c p') [s/m], >= 0,
-                              # a bare number (units.py has no s/m unit yet); default 1.0
+      normal_damping: 10 s/m  # Hunt-Crossley coefficient c of N = K p^1.5 (1 + c p') [s/m], >= 0;
+                              # default: WheelRailSettings' (10 s/m, see dynamics.py)
     run:                      # required: exactly one of duration and distance
       duration: 19 s          # simulated time, > 0
       distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed)
@@ -36,7 +36,8 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
                               # sideways shift of every body at t = 0 (kinematic-oscillation runs);
                               # default 0
     solver:                   # optional; defaults from raildyn.simulation.SolverSettings
-      method: BDF             # one of raildyn.simulation.SOLVERS (BDF, Radau); default BDF
+      method: BDF             # one of raildyn.simulation.SOLVERS (RK45, DOP853, BDF, Radau);
+                              # default BDF; RK45 at running speeds (simulation.py explains)
       rtol: 1e-4              # relative tolerance, > 0
       atol_position: 1e-7     # absolute tolerance of positions [m, rad], > 0
       atol_velocity: 1e-5     # of velocities [m/s, rad/s], > 0
@@ -217,11 +218,8 @@ def _read_contact(top: Section, source: Path) -> dict:
         "youngs_modulus": section.quantity("youngs_modulus", "pressure", defaults["youngs_modulus"], positive=True),
         "poisson": _bounded(section, "poisson", defaults["poisson"], 0.0, 0.5, high_open=True),
     }
-    count = len(top.problems.lines)
-    values["normal_damping"] = _number(section, "normal_damping", defaults["normal_damping"], nonnegative=True)
-    if len(top.problems.lines) > count and top.problems.lines[-1].endswith("give a bare number"):
-        top.problems.lines[-1] = (f"{source}: contact.normal_damping: {section.data['normal_damping']!r}: "
-                                  f"give a bare number in s/m (units.py has no s/m unit)")
+    values["normal_damping"] = section.quantity("normal_damping", "inverse speed", defaults["normal_damping"],
+                                                nonnegative=True)
     wheel = section.raw("wheel", "S1002")
     values["wheel"] = values["wheel_profile"] = None
     if not isinstance(wheel, str):

@@ -12,12 +12,23 @@ series named below (SI; the unit in brackets):
   and ``.contact_<k>.wheel_y [m]`` (rail point in the auxiliary frame, wheel point in the wheelset
   frame; NaN when there is no k-th point), ordered by |y|.
 
-Integration: an implicit, variable-step method of scipy (``BDF`` by default, or ``Radau``), driven
-step by step so that every accepted step can be checked and the run interrupted. The equations
-are stiff -- the wheelsets bounce on the Hertz contacts at about 1200 rad/s and the creep forces
-damp their lateral, yaw and spin motions at rates up to V^-1 * 1e5 1/s (f_11 r^2 / (I_y V) for
-the spin) -- so an explicit method would need steps of a few microseconds at low speed. The
-Jacobian is estimated by finite differences with the sparsity of the vehicle's connections.
+Integration: a variable-step method of scipy, driven step by step so that every accepted step can
+be checked and the run interrupted. The equations are stiff: the wheelsets bounce on the Hertz
+contacts at about 1500 rad/s with little damping, and the creep forces damp the lateral, yaw and
+spin motions at rates proportional to 1/V -- about 2000 1/s laterally and 5000 1/s for the spin
+(2 f_11 r0^2 / (I_y V)) at 40 km/h. Two kinds of method suit it:
+
+- ``RK45`` (explicit Dormand-Prince, also ``DOP853``): no Jacobian; its steps are limited by
+  stability to about 2.8 / 5000 s = 0.6 ms at 40 km/h (measured: 0.6-0.7 ms on the Manchester
+  Wagon), and shrink as 1/V at low speed. Robust through flange impacts and changes of the set of
+  contact points, which only cost rejected steps. The choice for running speeds.
+- ``BDF`` or ``Radau`` (implicit): the Jacobian is estimated by finite differences with the sparsity
+  of the vehicle's connections. Unaffected by the 1/V stiffness, so the choice at low speed, but
+  slow where contacts change: BDF's orders 3-5 are not stable for the lightly damped contact modes
+  (their eigenvalues lie outside its A(alpha) sector), and each change of the contact set makes its
+  Newton iteration fail and recompute the Jacobian (measured on straight track at 40 km/h: 176
+  Jacobians in 0.1 s, 30 times slower than RK45).
+
 Outputs are sampled every ``output_step`` from the solver's dense output. A run stops cleanly --
 keeping everything computed so far, ``success`` False and a message -- on derailment (a wheel's
 contact beyond its flange tip, a wheel lifted off for longer than ``wheel_lift_time``), on a failed
@@ -39,7 +50,9 @@ _MAX_POINTS = 3
 
 
 #: the integration methods a scenario may name (scipy.integrate classes with a step() API)
-SOLVERS = ("BDF", "Radau")
+SOLVERS = ("RK45", "DOP853", "BDF", "Radau")
+#: the implicit ones, which take a Jacobian sparsity
+IMPLICIT = ("BDF", "Radau")
 
 
 @dataclass
@@ -101,6 +114,8 @@ class Integration:
             [a.names[i] for i in a.wheelsets])
         self.rows: list[np.ndarray] = []
         self._lifted = np.zeros((a.wheelsets.size, 2))
+        self.steps = 0
+        self.solver_object = None
         pair = model.wr.pair
         y = np.linspace(*pair.wheel_domain, 20001)
         self._flange_tip = y[np.nanargmax(pair.wheel_radius(y)[0])]
@@ -158,7 +173,9 @@ class Integration:
                                np.full(w, settings.atol_spin)])
         solver = getattr(scipy.integrate, settings.method)(
             model.accelerations, 0.0, state, duration, rtol=settings.rtol, atol=atol, max_step=settings.max_step,
-            first_step=settings.first_step, jac_sparsity=self.jacobian_sparsity())
+            first_step=settings.first_step,
+            **({"jac_sparsity": self.jacobian_sparsity()} if settings.method in IMPLICIT else {}))
+        self.solver_object = solver
         next_output = 0.0
         t = 0.0
         try:
@@ -176,6 +193,7 @@ class Integration:
                     break
                 t = solver.t
                 message = solver.step()
+                self.steps += 1
                 if solver.status == "failed":
                     return False, f"the solver failed at t = {t:.4f} s: {message}"
                 if not np.all(np.isfinite(solver.y)):
@@ -210,6 +228,12 @@ class Integration:
             sparsity[12 * n + k, 12 * n + k] = True
         return sparsity
 
+    def counters(self) -> dict:
+        """The solver's work: accepted steps, right-hand sides it evaluated, Jacobians, LU factorisations."""
+        solver = self.solver_object
+        return {"steps": self.steps, "solver_rhs_evaluations": getattr(solver, "nfev", 0),
+                "jacobians": getattr(solver, "njev", 0), "lu_decompositions": getattr(solver, "nlu", 0)}
+
     def results(self, success: bool, message: str, metadata: dict) -> Results:
         table = np.vstack(self.rows) if self.rows else np.zeros((0, len(self.names)))
         return Results({n: table[:, k] for k, n in enumerate(self.names)}, metadata, success, message)
@@ -233,5 +257,5 @@ def simulate(assembly: Assembly, track, wheel_rail: WheelRailSettings, speed: fl
     simulated = integration.rows[-1][0] if integration.rows else 0.0
     meta = {**(metadata or {}), "contact_method": wheel_rail.contact_method, "creep_model": wheel_rail.creep_model,
             "wall_time_s": wall, "simulated_time_s": simulated, "wall_per_simulated": wall / simulated if simulated else None,
-            "rhs_evaluations": model.evaluations, "solver": solver.method}
+            "rhs_evaluations": model.evaluations, "solver": solver.method, **integration.counters()}
     return integration.results(success, message, meta)

@@ -70,7 +70,7 @@ def test_manchester_s_curve_has_the_table_8_values():
     assert scenario.duration == 19.0 and scenario.distance is None
     # start: auto puts the rear wheelset at s = 0
     assert scenario.start_auto and scenario.start + min(w.x for w in scenario.vehicle.wheelsets) == 0.0
-    assert scenario.solver.method == "BDF" and scenario.solver.rtol == 1e-4
+    assert scenario.solver.method == "RK45" and scenario.solver.rtol == 1e-4
     assert scenario.solver.max_step == scenario.solver.output_step == 0.01
     assert scenario.derailment.flange_margin == 0.5e-3 and scenario.derailment.wheel_lift_time == 0.05
     assert scenario.output_folder == Path("results/manchester_s_curve")
@@ -137,13 +137,13 @@ def test_files_and_wheel_profiles_are_relative_to_the_scenario_file(tmp_path):
         ({"run": None}, r"scenario\.yaml: run: missing \(required\)"),
         ({"run": "{duration: -2 s}"}, r"scenario\.yaml: run\.duration: '-2 s' must be positive"),
         ({"run": "{duration: 2 s, start: middle}"}, r"run\.start: 'middle' is not a quantity.* or auto"),
-        ({"solver": "{method: RK45}"},
-         r"scenario\.yaml: solver\.method: 'RK45' is not one of the allowed values \['BDF', 'Radau'\]"),
+        ({"solver": "{method: RK23}"},
+         r"scenario\.yaml: solver\.method: 'RK23' is not one of the allowed values \['RK45', 'DOP853', 'BDF', 'Radau'\]"),
         ({"solver": "{output_step: 0 ms}"}, r"solver\.output_step: '0 ms' must be positive"),
         ({"derailment": "{wheel_lift_time: -1 ms}"}, r"derailment\.wheel_lift_time: '-1 ms' must be positive"),
         ({"outputs": "{fodler: out}"}, r"outputs\.fodler: unknown key; allowed keys: folder"),
-        ({"contact": "{normal_damping: 1 s/m}"},
-         r"contact\.normal_damping: '1 s/m': give a bare number in s/m"),
+        ({"contact": "{normal_damping: 1 m/s}"},
+         r"contact\.normal_damping: unit 'm/s' is not a known inverse speed unit"),
     ],
 )
 def test_each_problem_is_one_line_naming_file_and_key(tmp_path, overrides, message):
