@@ -252,9 +252,16 @@ def points_from_minima(pair: WheelRailPair, config: Configuration, index, x_w, y
     """
     index = np.asarray(index, dtype=int)
     p_w, rail_xy, p_v, db = vertical_gaps(pair, config, index, x_w, y_w, rotation)
+    return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, db)
+
+
+def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, p_v, db, profiles=None) -> ContactPoints:
+    """The contact points of :func:`points_from_minima` from the wheel points (k, 3), the rail
+    points' (x_r, y_r) (k, 2), the vertical gaps p_v = D with Gz = 0 (k,) and the rail slopes b'
+    (k,) there (see :func:`vertical_gaps`); ``profiles`` as in :func:`make_points`."""
     gz = config.vertical_position[index] if config.vertical_position is not None else -lowest_per_config(p_v, index, config.size)
     penetration = -(p_v + gz) / np.sqrt(1.0 + db**2)  # eqs (50), (53)
-    points = make_points(pair, config, index, p_w, rail_xy, penetration)
+    points = make_points(pair, config, index, wheel, rail_xy, penetration, profiles)
     return points if config.vertical_position is None else points.select(points.penetration >= 0.0)  # eq (54)
 
 
@@ -278,13 +285,17 @@ def lowest_per_config(values, index, n) -> np.ndarray:
     return lowest[index]
 
 
-def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, penetration) -> ContactPoints:
+def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, penetration, profiles=None) -> ContactPoints:
     """Assemble :class:`ContactPoints` from the wheel points (k, 3) in the wheelset frame, the rail
     points' (x_r, y_r) (k, 2) in the auxiliary frame and the normal penetrations (k,) [m]: adds
     the rail surface height, the rail normal (eq 17), the contact angle, the rolling radius and
-    the principal curvatures, and orders each configuration's points by |y_r|."""
-    r, dr, ddr = pair.wheel_radius(wheel[:, 1])
-    b, db, ddb = pair.rail_height(rail_xy[:, 1])
+    the principal curvatures, and orders each configuration's points by |y_r|. ``profiles``: the
+    caller's (r, r', r'') at the wheel points and (b, b', b'') at the rail points, if it has them."""
+    if profiles is None:
+        r, dr, ddr = pair.wheel_radius(wheel[:, 1])
+        b, db, ddb = pair.rail_height(rail_xy[:, 1])
+    else:
+        r, dr, ddr, b, db, ddb = profiles
     slope = np.sqrt(1.0 + db**2)
     normal = np.stack([np.zeros_like(db), -db, np.ones_like(db)], axis=-1) / slope[:, None]  # eq (17)
     wheel_slope = np.sqrt(1.0 + dr**2)
@@ -297,7 +308,8 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
         config.size, np.asarray(index, dtype=int), wheel, rail, penetration, np.arctan(config.side * db), r, normal,
         wheel_curvature, rail_curvature,
     )
-    return points.select(np.lexsort((np.abs(rail[:, 1]), points.config)))
+    order = np.lexsort((np.abs(rail[:, 1]), points.config))
+    return points if np.all(order[1:] > order[:-1]) else points.select(order)
 
 
 _INSTANCES: "weakref.WeakKeyDictionary[WheelRailPair, dict]" = weakref.WeakKeyDictionary()

@@ -40,10 +40,11 @@ import os
 
 import numpy as np
 
-from .base import Configuration, ContactBackend, ContactPoints, points_from_minima, register
+from .base import Configuration, ContactBackend, ContactPoints, points_from_gaps, points_from_minima, register
 
 _REFINE_STEPS = 30          # Illinois steps (superlinear; 0.25 mm brackets shrink below 1e-12 m)
 _ROOT_TOLERANCE = 1e-9      # |F| at an accepted root (F is a slope, dimensionless)
+_STEP_TOLERANCE = 1e-11     # [m] Newton step below which a root with |F| within tolerance is final
 _SAME_POINT = 1e-7          # [m] two roots closer than this are one (multiplicity)
 _CHUNK = 512                # configurations per vectorized block (keeps the arrays in cache)
 _THREADS = min(os.cpu_count() or 1, 4)  # threads sharing the blocks of a large batch
@@ -64,39 +65,82 @@ def running_surface(pair, step: float) -> np.ndarray:
 
 
 class _Rotation:
-    """The entries of [R2] that the reduction needs, broadcast to the evaluation points."""
+    """The entries of [R2] that the reductions need, broadcast to the evaluation points."""
 
     def __init__(self, R: np.ndarray):
+        self.r11, self.r12, self.r13 = R[..., 0, 0], R[..., 0, 1], R[..., 0, 2]
         self.r21, self.r22, self.r23 = R[..., 1, 0], R[..., 1, 1], R[..., 1, 2]
         self.r32, self.r33 = R[..., 2, 1], R[..., 2, 2]
         self.A1 = self.r21 * self.r32
         self.C1 = self.r22 * self.r33 - self.r23 * self.r32
 
     def take(self, index) -> "_Rotation":
-        new = object.__new__(_Rotation)
+        new = object.__new__(type(self))
         for name, value in vars(self).items():
             setattr(new, name, value[index])
         return new
 
 
-def reduced_equation(rot: _Rotation, gy, y, r, dr, branch: float, pair):
-    """F(y) of eq (47) on one branch of eq (46), with x(y) and the validity of (1)-(3).
+class _Trace:
+    """Everything DIFF needs at wheel coordinates y on the traced root x(y) of eq (46)."""
+
+    __slots__ = ("y", "r", "dr", "ddr", "x", "Q", "Y", "b", "db", "ddb", "F", "dF", "valid")
+
+    def take(self, index) -> "_Trace":
+        new = _Trace()
+        for name in _Trace.__slots__:
+            setattr(new, name, getattr(self, name)[index])
+        return new
+
+    @staticmethod
+    def concatenate(parts: list["_Trace"]) -> "_Trace":
+        new = _Trace()
+        for name in _Trace.__slots__:
+            setattr(new, name, np.concatenate([getattr(p, name) for p in parts]))
+        return new
+
+
+def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None) -> _Trace:
+    """F(y) of eq (47) on the root of eq (46) with the sign of A1, x(y) and the validity of (1)-(3).
 
     Arrays broadcast together (e.g. rot and gy of shape (n, 1) with y, r, dr of shape (m,)).
-    Returns (F, x, valid); F is NaN where the point is not valid.
+    ``F`` is NaN where the point is not valid. Without ``ddr`` (r'') only F is computed, with the
+    rail slope b' alone (the grid); with it also dF/dy and b, b', b'' at the rail point Y (the
+    refinement, whose last evaluation gives every quantity the contact point needs).
     """
-    D1 = rot.r21 * rot.r33 * r * dr
+    t = _Trace()
+    rdr = r * dr
+    D1 = rot.r21 * rot.r33 * rdr
     den = rot.C1**2 + rot.A1**2
-    disc = rot.A1**2 * (den * r**2 - D1**2)                      # eq (46) discriminant
-    x = (-rot.C1 * D1 + branch * np.sqrt(np.maximum(disc, 0.0))) / den
+    P = den * r**2 - D1**2                                       # eq (46) discriminant / A1^2
+    sqrt_P = np.sqrt(np.maximum(P, 0.0))
+    x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
     Q = np.sqrt(np.maximum(r**2 - x**2, 0.0))
     residual = rot.A1 * Q - (rot.C1 * x + D1)                    # eq (44) unsquared
-    valid = (disc >= 0.0) & (np.abs(x) < r) & (np.abs(residual) <= 1e-12 + 1e-9 * (np.abs(rot.A1) * Q + np.abs(D1)))
-    rr_Q = r * dr / np.where(Q > 0, Q, np.nan)
-    Y = gy + rot.r21 * x + rot.r22 * y - rot.r23 * Q
-    db = pair.rail_slope(Y)
-    F = (rot.r32 - rot.r33 * rr_Q) - db * (rot.r22 - rot.r23 * rr_Q)   # eq (47)
-    return np.where(valid, F, np.nan), x, valid
+    valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
+    valid &= np.abs(residual) <= 1e-12 + 1e-9 * (np.abs(rot.A1) * Q + np.abs(D1))
+    g = rdr / np.where(Q > 0, Q, np.nan)                         # r r'/Q
+    Y = gy + rot.r21 * x + rot.r22 * y - rot.r23 * Q             # rail point below p_w, eq (35)
+    W, V = rot.r32 - rot.r33 * g, rot.r22 - rot.r23 * g
+    if ddr is None:
+        db = pair.rail_slope(Y)
+    else:
+        b, db, ddb = pair.rail_height(Y)
+    t.F = np.where(valid, W - db * V, np.nan)                    # eq (47)
+    t.y, t.r, t.dr, t.x, t.Q, t.Y, t.db, t.valid = y, r, dr, x, Q, Y, db, valid
+    if ddr is not None:
+        # d/dy of eq (47) along x(y), for Newton's method
+        curve = dr**2 + r * ddr                                  # (r r')'
+        dD1 = rot.r21 * rot.r33 * curve
+        dP = 2.0 * (den * rdr - D1 * dD1)
+        dx = (rot.A1 * dP / (2.0 * np.where(sqrt_P > 0, sqrt_P, np.nan)) - rot.C1 * dD1) / den
+        dx = np.where(rot.A1 == 0.0, -rot.C1 * dD1 / den, dx)
+        dQ = (rdr - x * dx) / Q
+        dg = (curve - g * dQ) / Q
+        dY = rot.r21 * dx + rot.r22 - rot.r23 * dQ
+        t.dF = -dg * (rot.r33 - rot.r23 * db) - ddb * dY * V
+        t.ddr, t.b, t.ddb = ddr, b, ddb
+    return t
 
 
 def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarray) -> np.ndarray:
@@ -108,34 +152,30 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
     step = np.diff(f, axis=1)
     usable = np.all(np.isfinite(f), axis=1) & (np.all(step > 0, axis=1) | np.all(step < 0, axis=1))
     usable &= (columns[:, 0] == j - 1) & (columns[:, 3] == j + 2)
-    estimate = np.zeros(k.size)
     with np.errstate(divide="ignore", invalid="ignore"):
-        for i in range(4):
-            weight = np.ones(k.size)
-            for m in range(4):
-                if m != i:
-                    weight *= -f[:, m] / (f[:, i] - f[:, m])
-            estimate += weight * yy[:, i]
+        # Lagrange weights at F = 0: prod_{m != i} f_m / (f_m - f_i)
+        pairs = f[:, None, :] / (f[:, None, :] - f[:, :, None])      # [k, i, m]
+        pairs[:, _DIAGONAL, _DIAGONAL] = 1.0
+        estimate = np.sum(np.prod(pairs, axis=2) * yy, axis=1)
         secant = yy[:, 1] - f[:, 1] * (yy[:, 2] - yy[:, 1]) / (f[:, 2] - f[:, 1])
     return np.where(usable, estimate, secant)
 
 
-def difference_hessian(R: np.ndarray, gy, x, y, pair) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Second derivatives (D_xx, D_xy, D_yy) of D (eq 37) at points (x, y) for rotations R (k, 3, 3)."""
-    r, dr, ddr = pair.wheel_radius(y)
-    Q = np.sqrt(r**2 - x**2)
+_DIAGONAL = np.arange(4)
+
+
+def difference_hessian(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Second derivatives (D_xx, D_xy, D_yy) of D (eq 37) at the points of ``t`` (eval'd with r'')."""
+    r, dr, ddr, x, Q, db, ddb = t.r, t.dr, t.ddr, t.x, t.Q, t.db, t.ddb
     # derivatives of p_w = (x, y, -Q): first (1, 0, x/Q), (0, 1, -r r'/Q); second only in z
     zx, zy = x / Q, -r * dr / Q
     zxx = r**2 / Q**3
     zxy = -x * r * dr / Q**3
     zyy = -(dr**2 + r * ddr) / Q + (r * dr) ** 2 / Q**3
-    r2, r3 = R[:, 1, :], R[:, 2, :]
-    Y = gy + r2[:, 0] * x + r2[:, 1] * y + r2[:, 2] * (-Q)
-    _, db, ddb = pair.rail_height(Y)
-    r2x, r2y = r2[:, 0] + r2[:, 2] * zx, r2[:, 1] + r2[:, 2] * zy
-    D_xx = r3[:, 2] * zxx - ddb * r2x**2 - db * r2[:, 2] * zxx
-    D_xy = r3[:, 2] * zxy - ddb * r2x * r2y - db * r2[:, 2] * zxy
-    D_yy = r3[:, 2] * zyy - ddb * r2y**2 - db * r2[:, 2] * zyy
+    r2x, r2y = rot.r21 + rot.r23 * zx, rot.r22 + rot.r23 * zy
+    D_xx = rot.r33 * zxx - ddb * r2x**2 - db * rot.r23 * zxx
+    D_xy = rot.r33 * zxy - ddb * r2x * r2y - db * rot.r23 * zxy
+    D_yy = rot.r33 * zyy - ddb * r2y**2 - db * rot.r23 * zyy
     return D_xx, D_xy, D_yy
 
 
@@ -179,63 +219,94 @@ class Diff(ScalarEquationBackend):
                 parts = list(pool.map(lambda chunk: self.minima(config, R, chunk), blocks))
         else:
             parts = [self.minima(config, R, chunk) for chunk in blocks]
-        index, x, y = (np.concatenate(p) for p in zip(*parts)) if parts else (np.zeros(0, int),) + (np.zeros(0),) * 2
-        return points_from_minima(self.pair, config, index, x, y, R)
+        if len(parts) == 1:
+            index, rot, t = parts[0]
+        elif parts:
+            index = np.concatenate([p[0] for p in parts])
+            rot = _Rotation(R[index])
+            t = _Trace.concatenate([p[2] for p in parts])
+        else:
+            index, t = np.zeros(0, int), None
+        if t is None or index.size == 0:
+            return points_from_minima(self.pair, config, index, np.zeros(0), np.zeros(0), R)
+        # the contact quantities from the last evaluation of the refinement: no table is read again
+        wheel = np.stack([t.x, t.y, -t.Q], axis=-1)                       # eq (9)
+        rail_xy = np.stack([rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y], axis=-1)  # eq (35)
+        gap = rot.r32 * t.y - rot.r33 * t.Q - t.b                          # D with Gz = 0, eq (39)
+        return points_from_gaps(self.pair, config, index, wheel, rail_xy, gap, t.db,
+                                (t.r, t.dr, t.ddr, t.b, t.db, t.ddb))
 
     def minima(self, config: Configuration, R: np.ndarray, chunk: slice = slice(None)):
-        """Indices, x_w and y_w [m] of the valid minima of D of the configurations in ``chunk``."""
+        """The valid minima of D of the configurations in ``chunk``: their configuration indices,
+        their rotation entries and the :class:`_Trace` of eq (47) there (x_w, y_w [m], ...)."""
         y, r, dr, rotation, gy, global_index = self.grid_inputs(config, R, chunk)
-        rot = _Rotation(rotation)
-        branch = np.where(rot.A1 >= 0.0, 1.0, -1.0)
-        F, _, _ = reduced_equation(rot, gy, y, r, dr, branch, self.pair)
+        F = reduced_equation(_Rotation(rotation), gy, y, r, dr, self.pair).F
         k, j = np.nonzero(np.sign(F[:, :-1]) * np.sign(F[:, 1:]) < 0)
-        exact_k, exact_j = np.nonzero(F == 0.0)
-        start = inverse_cubic_root(F, y, k, j)
-        refined_y = self._refine(config, R, global_index[k], y[j], y[j + 1], F[k, j], F[k, j + 1], branch[k, 0], start)
-        index = np.concatenate([global_index[k], global_index[exact_k]])
-        roots = np.concatenate([refined_y, y[exact_j]])
-        index, x, roots = self._accept(config, R, index, roots)
-        return self._unique(index, x, roots)
-
-    def _refine(self, config, R, k, a, b, fa, fb, branch, start):
-        """Illinois regula falsi on the brackets [a, b] of configurations k (root branch per
-        bracket), first trying ``start``."""
-        rot = _Rotation(R).take(k)
-        gy = config.lateral_displacement[k]
-        for step in range(_REFINE_STEPS):
-            if not np.any((np.abs(fb) > 0.1 * _ROOT_TOLERANCE) & (np.abs(b - a) > 1e-13)):
-                break
-            c = start if step == 0 else b - fb * (b - a) / (fb - fa)
-            c = np.where(np.isfinite(c) & ((c - a) * (c - b) < 0), c, 0.5 * (a + b))
-            r, dr, _ = self.pair.wheel_radius(c)
-            fc, _, _ = reduced_equation(rot, gy, c, r, dr, branch, self.pair)
-            fc = np.where(np.isfinite(fc), fc, 0.0)
-            same = np.sign(fc) == np.sign(fb)
-            # Illinois: halve the retained end's value when the same end is kept twice
-            fa = np.where(same, 0.5 * fa, fb)
-            a = np.where(same, a, b)
-            b, fb = c, fc
-        return b
-
-    def _accept(self, config, R, index, y):
-        """Keep the roots satisfying checks (1)-(5) of the module docstring; return (index, x, y)."""
-        if index.size == 0:
-            return index, y, y
-        rot = _Rotation(R).take(index)
+        zero_k, zero_j = np.nonzero(F == 0.0)          # a root on a grid node: a bracket of zero width
+        start = np.concatenate([inverse_cubic_root(F, y, k, j), y[zero_j]])
+        k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([j, zero_j]), np.concatenate([j + 1, zero_j])
+        index = global_index[k]
+        rot = _Rotation(R[index])
         gy = config.lateral_displacement[index]
-        r, dr, _ = self.pair.wheel_radius(y)
-        F, x, valid = reduced_equation(rot, gy, y, r, dr, np.where(rot.A1 >= 0.0, 1.0, -1.0), self.pair)
-        keep = valid & (np.abs(F) <= _ROOT_TOLERANCE)
-        index, x, y = index[keep], x[keep], y[keep]
-        D_xx, D_xy, D_yy = difference_hessian(R[index], config.lateral_displacement[index], x, y, self.pair)
-        minimum = (D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0)            # eq (38)
-        return index[minimum], x[minimum], y[minimum]
+
+        def evaluate(c, which):
+            r, dr, ddr = self.pair.wheel_radius(c)
+            return reduced_equation(rot if which is None else rot.take(which), gy if which is None else gy[which],
+                                    c, r, dr, self.pair, ddr)
+
+        t = newton_in_brackets(evaluate, y[lo], y[hi], F[k, lo], start, 0.1 * _ROOT_TOLERANCE)
+        # checks (1)-(4): valid traced root where F vanishes
+        keep = np.nonzero(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE))[0]
+        index, rot, t = index[keep], rot.take(keep), t.take(keep)
+        D_xx, D_xy, D_yy = difference_hessian(rot, t)
+        keep = np.nonzero((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0))[0]   # (5), eq (38)
+        index, rot, t = index[keep], rot.take(keep), t.take(keep)
+        keep = self._unique(index, t.x, t.y)
+        return index[keep], rot.take(keep), t.take(keep)
 
     @staticmethod
-    def _unique(index, x, y):
-        """Count a root found twice (both branches, or a grid node) once."""
+    def _unique(index, x, y) -> np.ndarray:
+        """Positions, ordered by (index, y), of the roots counting one found twice (a grid node
+        and a bracket, or two brackets) once."""
         order = np.lexsort((y, index))
         index, x, y = index[order], x[order], y[order]
         repeat = np.zeros(index.shape, dtype=bool)
         repeat[1:] = (index[1:] == index[:-1]) & (np.abs(y[1:] - y[:-1]) < _SAME_POINT) & (np.abs(x[1:] - x[:-1]) < _SAME_POINT)
-        return index[~repeat], x[~repeat], y[~repeat]
+        return order[~repeat]
+
+
+def newton_in_brackets(evaluate, a, b, fa, start, tolerance) -> _Trace:
+    """Roots of F in the brackets [a, b] (F(a) = ``fa``, F(a) F(b) <= 0) by Newton's method kept inside them:
+    a step that leaves the bracket or does not halve the previous one is a bisection (as in
+    Numerical Recipes' rtsafe). ``evaluate(c, which)`` gives the :class:`_Trace` (F and dF) at the
+    points c of the brackets ``which`` (indices; None: all). The first point is ``start`` where it
+    lies inside. Stops where |F| <= ``tolerance`` and the next Newton step would be below 1e-11 m
+    (a near-tangent root with a small dF keeps going), or the bracket is narrower than 1e-13 m; returns
+    the trace at each bracket's last point (so the caller reads every quantity from it)."""
+    a, b, fa = (np.array(v, dtype=float) for v in (a, b, fa))
+    c = np.where(np.isfinite(start) & ((start - a) * (start - b) < 0), start, 0.5 * (a + b))
+    previous = np.abs(b - a)
+    result = evaluate(c.copy(), None)
+    active, t = np.arange(a.size), result
+    for _ in range(_REFINE_STEPS):
+        f = np.where(np.isfinite(t.F), t.F, 0.0)
+        ci, ai, bi, fai = c[active], a[active], b[active], fa[active]
+        same = np.sign(f) == np.sign(fai)
+        ai, bi = np.where(same, ci, ai), np.where(same, bi, ci)
+        fa[active] = np.where(same, f, fai)
+        a[active], b[active] = ai, bi
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = f / t.dF
+        going = ((np.abs(f) > tolerance) | ~(np.abs(step) <= _STEP_TOLERANCE)) & (np.abs(bi - ai) > 1e-13)
+        if not going.any():
+            break
+        newton = ci - step
+        bisect = ~(np.isfinite(newton) & ((newton - ai) * (newton - bi) < 0) & (np.abs(step) < 0.5 * previous[active]))
+        nxt = np.where(bisect, 0.5 * (ai + bi), newton)
+        previous[active] = np.abs(nxt - ci)
+        active, nxt = active[going], nxt[going]
+        c[active] = nxt
+        t = evaluate(nxt, active)
+        for name in _Trace.__slots__:
+            getattr(result, name)[active] = getattr(t, name)
+    return result

@@ -78,11 +78,10 @@ _CONVEX = -1e-3             # [1/m] b'' below this is convex (radius < 1 km); ab
 
 
 class _Rows(_Rotation):
-    """The entries of [R2] that eqs (23)-(29) need (DIFF's rows 2 and 3 plus row 1)."""
+    """The entries of [R2] that eqs (23)-(29) need (DIFF's, with C^2 + A^2 of eq 25)."""
 
     def __init__(self, R: np.ndarray):
         super().__init__(R)
-        self.r11, self.r12, self.r13 = R[..., 0, 0], R[..., 0, 1], R[..., 0, 2]
         self.den = self.r11**2 + self.r13**2                     # C^2 + A^2 of eq (25)
 
 
@@ -249,7 +248,9 @@ class Dist(ScalarEquationBackend):
         gz_all[chunk] = gz_chunk
         index, roots, state = self._roots(config, R, global_index, y, F, lambda s, k: self._equation(s, gz_all[k]))
         keep = self._curvature_ok(state, roots, self._normal_gap(state, gz_all[index]))   # eq (33)
-        index, x, roots = Diff._unique(index[keep], state.x[keep], roots[keep])   # multiplicity
+        index, x, roots = index[keep], state.x[keep], roots[keep]
+        once = Diff._unique(index, x, roots)                                  # multiplicity
+        index, x, roots = index[once], x[once], roots[once]
         rot = _Rows(R[index])
         r, dr, _ = self.pair.wheel_radius(roots)
         state = self._evaluate(rot, config.lateral_displacement[index], roots, r, dr, side, True)
