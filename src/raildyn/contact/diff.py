@@ -100,13 +100,14 @@ class _Trace:
         return new
 
 
-def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None) -> _Trace:
+def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False) -> _Trace:
     """F(y) of eq (47) on the root of eq (46) with the sign of A1, x(y) and the validity of (1)-(3).
 
     Arrays broadcast together (e.g. rot and gy of shape (n, 1) with y, r, dr of shape (m,)).
     ``F`` is NaN where the point is not valid. Without ``ddr`` (r'') only F is computed, with the
     rail slope b' alone (the grid); with it also dF/dy and b, b', b'' at the rail point Y (the
-    refinement, whose last evaluation gives every quantity the contact point needs).
+    refinement, whose last evaluation gives every quantity the contact point needs). ``certain``:
+    the caller has proved checks (1)-(3) for every point (:meth:`Diff.window`); they are skipped.
     """
     t = _Trace()
     rdr = r * dr
@@ -116,17 +117,20 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None) -> _Trace:
     sqrt_P = np.sqrt(np.maximum(P, 0.0))
     x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
     Q = np.sqrt(np.maximum(r**2 - x**2, 0.0))
-    residual = rot.A1 * Q - (rot.C1 * x + D1)                    # eq (44) unsquared
-    valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
-    valid &= np.abs(residual) <= 1e-12 + 1e-9 * (np.abs(rot.A1) * Q + np.abs(D1))
-    g = rdr / np.where(Q > 0, Q, np.nan)                         # r r'/Q
+    if certain:
+        valid, g = True, rdr / Q
+    else:
+        residual = rot.A1 * Q - (rot.C1 * x + D1)                # eq (44) unsquared
+        valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
+        valid &= np.abs(residual) <= 1e-12 + 1e-9 * (np.abs(rot.A1) * Q + np.abs(D1))
+        g = rdr / np.where(Q > 0, Q, np.nan)                     # r r'/Q
     Y = gy + rot.r21 * x + rot.r22 * y - rot.r23 * Q             # rail point below p_w, eq (35)
     W, V = rot.r32 - rot.r33 * g, rot.r22 - rot.r23 * g
     if ddr is None:
         db = pair.rail_slope(Y)
     else:
         b, db, ddb = pair.rail_height(Y)
-    t.F = np.where(valid, W - db * V, np.nan)                    # eq (47)
+    t.F = W - db * V if certain else np.where(valid, W - db * V, np.nan)   # eq (47)
     t.y, t.r, t.dr, t.x, t.Q, t.Y, t.db, t.valid = y, r, dr, x, Q, Y, db, valid
     if ddr is not None:
         # d/dy of eq (47) along x(y), for Newton's method
@@ -192,6 +196,9 @@ class ScalarEquationBackend(ContactBackend):
         super().__init__(pair, **options)
         self._grid = running_surface(pair, self.settings["grid_step"])
         self._profile = pair.wheel_radius(self._grid)
+        r, dr, _ = self._profile
+        #: r_min, r_max [m] and max |r'| over the grid
+        self._radius_bounds = (float(np.min(r)), float(np.max(r)), float(np.max(np.abs(dr))))
 
     def grid_inputs(self, config: Configuration, R: np.ndarray, chunk: slice):
         """The grid of y_w on the configuration's side with r and r' there, the rotations (k, 1, 3, 3)
@@ -240,7 +247,10 @@ class Diff(ScalarEquationBackend):
         """The valid minima of D of the configurations in ``chunk``: their configuration indices,
         their rotation entries and the :class:`_Trace` of eq (47) there (x_w, y_w [m], ...)."""
         y, r, dr, rotation, gy, global_index = self.grid_inputs(config, R, chunk)
-        F = reduced_equation(_Rotation(rotation), gy, y, r, dr, self.pair).F
+        grid_rot = _Rotation(rotation)
+        columns, certain = self.window(grid_rot, gy, config.side)
+        y, r, dr = y[columns], r[columns], dr[columns]
+        F = reduced_equation(grid_rot, gy, y, r, dr, self.pair, certain=certain).F
         k, j = np.nonzero(np.sign(F[:, :-1]) * np.sign(F[:, 1:]) < 0)
         zero_k, zero_j = np.nonzero(F == 0.0)          # a root on a grid node: a bracket of zero width
         start = np.concatenate([inverse_cubic_root(F, y, k, j), y[zero_j]])
@@ -263,6 +273,29 @@ class Diff(ScalarEquationBackend):
         index, rot, t = index[keep], rot.take(keep), t.take(keep)
         keep = self._unique(index, t.x, t.y)
         return index[keep], rot.take(keep), t.take(keep)
+
+    def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
+        """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
+        (rot, gy of shape (k, 1)); elsewhere F is NaN, so no root is lost. And whether checks
+        (1)-(3) provably hold on the whole grid for all k: with |r r'| <= m r, P = den r^2 - D1^2 >=
+        den r_min^2 - (r21 r33 m r_max)^2 > 0 (1); |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den
+        < r_min (2); and C1 sqrt(P) > |A1 D1| (3), the condition under which the traced root
+        satisfies eq (44) unsquared (module notes), which its round-off then meets by far."""
+        r_min, r_max, slope_max = self._radius_bounds
+        den = rot.C1**2 + rot.A1**2
+        D1_max = np.abs(rot.r21 * rot.r33) * slope_max * r_max
+        P_min = den * r_min**2 - D1_max**2
+        X = (np.abs(rot.A1) * np.sqrt(den) * r_max + np.abs(rot.C1) * D1_max) / den
+        certain = bool(np.all((P_min > 0.0) & (X < 0.5 * r_min) & (rot.C1 * np.sqrt(np.maximum(P_min, 0.0)) > 2.0 * np.abs(rot.A1) * D1_max)))
+        # |Y - (Gy + r22 y)| <= |r21| X + |r23| r_max; y = side * grid, Y on the side's rail
+        reach = np.abs(rot.r21) * X + np.abs(rot.r23) * r_max + self.settings["grid_step"]
+        lo, hi = self.pair.rail_domain
+        shift = side * gy
+        first = np.min((lo - shift - reach) / rot.r22) if np.all(rot.r22 > 0) else -np.inf
+        last = np.max((hi - shift + reach) / rot.r22) if np.all(rot.r22 > 0) else np.inf
+        j0 = max(int(np.searchsorted(self._grid, first)) - 2, 0)
+        j1 = min(int(np.searchsorted(self._grid, last)) + 2, self._grid.size)
+        return slice(j0, max(j1, j0)), certain
 
     @staticmethod
     def _unique(index, x, y) -> np.ndarray:
