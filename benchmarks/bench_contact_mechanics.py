@@ -22,13 +22,14 @@ REPEATS = 7
 FRICTION = 0.4
 
 
-def best_time(function, repeats: int) -> float:
-    """Smallest wall time of ``repeats`` calls [s]."""
+def best_time(function, repeats: int, clock=time.perf_counter) -> float:
+    """Smallest time of ``repeats`` calls [s]: wall time, or ``clock`` (e.g. time.process_time, the
+    CPU time of this process, which other jobs on a shared machine disturb less)."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         function()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return min(times)
 
 
