@@ -1,0 +1,288 @@
+"""TABLE: contact points interpolated in a table of precomputed DIFF minima, the way commercial
+multibody codes do it -- the fair comparator of the others for speed and accuracy.
+
+What is tabulated. The minima (x_w, y_w) of the difference surface D (eq 34) do not depend on the
+vertical position Gz (it only shifts D, eq 39): they are functions of (Gy, alpha, beta) alone. At
+every node of a regular grid over (Gy, alpha, beta) the table holds DIFF's minima of the left
+wheel, sorted by y_w, and their number. Symmetry (section 3.1.1, checked against DIFF in
+tests/unit/contact/test_diff.py) halves the table and serves the right wheel:
+
+- (Gy, alpha, beta) -> (Gy, -alpha, beta) maps (x_w, y_w) -> (-x_w, y_w): only alpha >= 0 is stored;
+- the right wheel at (Gy, alpha, beta) is the left wheel at (-Gy, alpha, -beta) with
+  (x_w, y_w) -> (-x_w, -y_w).
+
+How a configuration is answered. In a cell whose 8 corner nodes have the same number of minima
+(the great majority), each minimum's (x_w, y_w) is interpolated -- along Gy, which moves the
+contact fastest, by the C1 cubic of Catmull & Rom on 4 nodes when the 4 nodes of that line have
+the same number of minima (else linearly), then linearly in alpha and beta -- and
+:func:`~raildyn.contact.base.points_from_minima` computes the penetration (eqs 50-54), rail
+point, normal and curvatures from the interpolated wheel point exactly as for DIFF. The position
+is the only thing interpolated, so the penetration is an exact, affine function of Gz, and its
+error is of second order in the position's (D is stationary there, eq 36). The Gy interpolation
+of each line depends on that line's nodes only, so the interpolated points are continuous across
+the faces of adjacent interpolated cells.
+
+Cells whose corners disagree on the number of minima (a minimum appears or vanishes inside: the
+tread/flange transitions) are computed by DIFF itself -- exact, so nothing is marked, but counted
+in :attr:`Table.exact_configurations`. Outside the table's range the configuration is computed by
+DIFF too and its points are marked ``fallback=True``; nothing is extrapolated.
+
+Options (SI): the table covers |Gy| <= ``lateral_range`` (13 mm) with step ``lateral_step``
+(0.1 mm), |alpha| <= ``yaw_range`` (0.012 rad) with step ``yaw_step`` (1 mrad) and
+|beta| <= ``roll_range`` (0.01 rad) with step ``roll_step`` (0.5 mrad). These defaults cover the
+paper's Table 9 ranges and what vehicle dynamics sees (flange contact at |Gy| ~ 12 mm); the steps
+were chosen by measuring the interpolation error against DIFF (benchmarks/bench_table.py). The
+table is built once per placed geometry and these options, and reused from the on-disk cache
+(:mod:`~raildyn.contact.cache`); a build prints one progress line on stderr.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+
+from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register, vertical_gaps
+from .cache import cached_arrays
+from .diff import chunks
+from .grid import check_lengths
+
+#: bump when the layout of the cached table changes
+_TABLE_FORMAT = 1
+#: configurations given to DIFF at once while building
+_BUILD_BLOCK = 4096
+#: [m] largest difference in x_w or y_w between the interpolant and DIFF at a cell's centre for
+#: the cell to be interpolated (else DIFF answers there)
+_CELL_TOLERANCE = 0.05e-3
+#: [m] largest difference of the vertical gap p_v at a cell's centre: 0.05 um, 0.05 % of a
+#: 0.1 mm indentation, the Hertz force within 0.1 %
+_GAP_TOLERANCE = 0.05e-6
+#: [m] or [rad] slack on the table's ranges against the round-off of a node's own coordinate
+_EDGE = 1e-12
+
+
+def catmull_rom_weights(t: np.ndarray) -> np.ndarray:
+    """Weights (..., 4) of the nodes i-1, i, i+1, i+2 of the C1 cubic of Catmull & Rom at
+    t in [0, 1] between nodes i and i+1 (uniform spacing): it passes through the nodes with the
+    central-difference slopes there; error of order h^3."""
+    t2, t3 = t * t, t * t * t
+    return 0.5 * np.stack([-t + 2 * t2 - t3, 2 - 5 * t2 + 3 * t3, t + 4 * t2 - 3 * t3, t3 - t2], axis=-1)
+
+
+class _Axis:
+    """A uniform grid axis: nodes start + step * arange(size)."""
+
+    def __init__(self, start: float, step: float, size: int):
+        self.start, self.step, self.size = start, step, size
+
+    @property
+    def nodes(self) -> np.ndarray:
+        return self.start + self.step * np.arange(self.size)
+
+    def inside(self, value: np.ndarray) -> np.ndarray:
+        return (value >= self.start - _EDGE) & (value <= self.start + self.step * (self.size - 1) + _EDGE)
+
+    def locate(self, value: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Cell index i (value between nodes i and i+1) and the fraction t in [0, 1] within it."""
+        u = (value - self.start) / self.step
+        i = np.clip(np.floor(u).astype(int), 0, self.size - 2)
+        return i, np.clip(u - i, 0.0, 1.0)
+
+
+class _Progress:
+    """One progress line on stderr, rewritten in place."""
+
+    def __init__(self, label: str, total: int):
+        self.label, self.total, self.done = label, total, 0
+
+    def advance(self, amount: int) -> None:
+        self.done += amount
+        last = self.done >= self.total
+        print(f"\r{self.label} {100 * self.done / self.total:5.1f} %", end="\n" if last else "", file=sys.stderr,
+              flush=True)
+
+
+def _symmetric_axis(half_range: float, step: float) -> _Axis:
+    m = int(np.ceil(half_range / step - 1e-9))
+    return _Axis(-m * step, step, 2 * m + 1)
+
+
+@register
+class Table(ContactBackend):
+    """TABLE: DIFF's minima interpolated in a precomputed (Gy, alpha, beta) table; see the module
+    docstring for the scheme and the options.
+
+    Counters (configurations since construction): :attr:`interpolated_configurations`,
+    :attr:`exact_configurations` (in cells where the number of minima changes: DIFF) and
+    :attr:`fallback_configurations` (outside the table: DIFF, points marked ``fallback``).
+    """
+
+    name = "TABLE"
+    options = {"lateral_range": 13.0e-3, "lateral_step": 0.1e-3, "yaw_range": 0.012, "yaw_step": 1.0e-3,
+               "roll_range": 0.010, "roll_step": 0.5e-3}
+
+    def __init__(self, pair, **options):
+        super().__init__(pair, **options)
+        ranges = check_lengths(self.name, self.settings, {"lateral_range": 0.05, "yaw_range": 0.1, "roll_range": 0.1})
+        steps = check_lengths(self.name, self.settings, {"lateral_step": ranges["lateral_range"],
+                                                          "yaw_step": ranges["yaw_range"],
+                                                          "roll_step": ranges["roll_range"]})
+        self.lateral = _symmetric_axis(ranges["lateral_range"], steps["lateral_step"])
+        m = int(np.ceil(ranges["yaw_range"] / steps["yaw_step"] - 1e-9))
+        self.yaw = _Axis(0.0, steps["yaw_step"], m + 1)             # alpha >= 0 by symmetry
+        self.roll = _symmetric_axis(ranges["roll_range"], steps["roll_step"])
+        self.diff = backend_for("DIFF", pair)
+        parameters = {"format": _TABLE_FORMAT, "diff_grid_step": self.diff.settings["grid_step"],
+                      **{name: [axis.start, axis.step, axis.size] for name, axis in
+                         (("lateral", self.lateral), ("yaw", self.yaw), ("roll", self.roll))}}
+        data = cached_arrays(pair, "table", parameters, self._build)
+        self._prepare(data["count"], data["minima"], data["cell_ok"])
+        self.interpolated_configurations = 0
+        self.exact_configurations = 0
+        self.fallback_configurations = 0
+
+    # ------------------------------------------------------------------ building
+    def _build(self) -> dict:
+        """DIFF's minima at every node -- count (ng, na, nb) and minima (ng, na, nb, width, 2) [m]
+        (x_w, y_w), sorted by y_w, zero in the unused slots -- and the flag of each cell whose
+        interpolant matches DIFF at the cell's centre (see :meth:`_check_cells`)."""
+        axes = (self.lateral, self.yaw, self.roll)
+        nodes = np.meshgrid(*(a.nodes for a in axes), indexing="ij")
+        centres = np.meshgrid(*(a.nodes[:-1] + 0.5 * a.step for a in axes), indexing="ij")
+        total = nodes[0].size + centres[0].size
+        progress = _Progress(f"TABLE: building the contact table from {total} DIFF configurations "
+                             "(once for this geometry, then cached)", total)
+        count, minima = self._diff_minima(*nodes, progress)
+        self._prepare(count, minima, np.ones(tuple(a.size - 1 for a in axes), dtype=bool))
+        centre_count, centre_minima = self._diff_minima(*centres, progress)
+        cell_ok = self._check_cells(centre_count, centre_minima)
+        return {"count": count, "minima": minima, "cell_ok": cell_ok}
+
+    def _diff_minima(self, gy, yaw, roll, progress) -> tuple[np.ndarray, np.ndarray]:
+        """DIFF's minima of the left wheel at configurations given as arrays of one shape S:
+        count (S) and (x_w, y_w) sorted by y_w (S + (width, 2)), zero in unused slots."""
+        G, A, B = (a.ravel() for a in (gy, yaw, roll))
+        index, x, y = [], [], []
+        for block in chunks(G.size, _BUILD_BLOCK):
+            config = Configuration(G[block], A[block], B[block], None, 1.0)
+            found = self.diff.minima(config, config.rotation())
+            index.append(found[0] + block.start)
+            x.append(found[1])
+            y.append(found[2])
+            progress.advance(G[block].size)
+        index, x, y = (np.concatenate(a) for a in (index, x, y))
+        order = np.lexsort((y, index))
+        index, x, y = index[order], x[order], y[order]
+        count = np.bincount(index, minlength=G.size)
+        slot = np.arange(index.size) - np.concatenate([[0], np.cumsum(count)[:-1]])[index]
+        minima = np.zeros((G.size, max(int(count.max(initial=0)), 1), 2))
+        minima[index, slot] = np.stack([x, y], axis=-1)
+        return count.reshape(gy.shape).astype(np.int8), minima.reshape(gy.shape + minima.shape[1:])
+
+    def _check_cells(self, centre_count, centre_minima) -> np.ndarray:
+        """True for the cells whose corners agree on the number of minima and whose interpolant
+        at the cell's centre has DIFF's number of minima there, each within ``_CELL_TOLERANCE``
+        of DIFF's in x_w and y_w and with a vertical gap p_v (eq 52, hence the penetration)
+        within ``_GAP_TOLERANCE`` of DIFF's. This catches what the corners alone cannot: a contact
+        that jumps inside the cell (e.g. from tread to flange root, where a second minimum lives
+        for less than a Gy step), which keeps the number of minima but swaps which minimum it is,
+        and the flange root, where the contact sweeps across the wheel faster than the grid."""
+        shape = self._uniform.shape
+        i, j, k = (a.ravel() for a in np.meshgrid(*(np.arange(n) for n in shape), indexing="ij"))
+        half = np.full(i.size, 0.5)
+        values, count = self._interpolated_minima(i, half, j, half, k, half)
+        ok = self._uniform.ravel() & (count == centre_count.ravel())
+        reference = np.zeros(values.shape)
+        width = min(self.width, centre_minima.shape[-2])
+        reference[:, :width] = centre_minima.reshape(i.size, -1, 2)[:, :width]
+        row, slot = np.nonzero(ok[:, None] & (np.arange(self.width) < count[:, None]))
+        position_error = np.abs(values[row, slot] - reference[row, slot]).max(axis=1, initial=0.0)
+        centres = Configuration(*(axis.nodes[n] + 0.5 * axis.step for axis, n in
+                                  ((self.lateral, i[row]), (self.yaw, j[row]), (self.roll, k[row]))), None, 1.0)
+        rows = np.arange(row.size)
+        gap_error = np.abs(vertical_gaps(self.pair, centres, rows, values[row, slot, 0], values[row, slot, 1])[2]
+                           - vertical_gaps(self.pair, centres, rows, reference[row, slot, 0], reference[row, slot, 1])[2])
+        bad = (position_error > _CELL_TOLERANCE) | ~(gap_error <= _GAP_TOLERANCE)
+        ok[row[bad]] = False
+        return ok.reshape(shape)
+
+    def _prepare(self, count: np.ndarray, minima: np.ndarray, cell_ok: np.ndarray) -> None:
+        """Flags of the lines and cells, and the minima as a flat (nodes, 2 width) array."""
+        self.count = count
+        self.width = minima.shape[3]
+        self._minima = minima.reshape(count.size, 2 * self.width)
+        c = count.astype(int)
+        # cell (i, j, k): all 8 corners have the same number of minima
+        corners = c[:-1, :-1, :-1]
+        same = np.ones(corners.shape, dtype=bool)
+        for di in (0, 1):
+            for dj in (0, 1):
+                for dk in (0, 1):
+                    same &= c[di:di + c.shape[0] - 1, dj:dj + c.shape[1] - 1, dk:dk + c.shape[2] - 1] == corners
+        self._uniform = same & cell_ok
+        # line segment (i, j, k) from Gy node i to i+1: cubic if nodes i-1 .. i+2 agree
+        cubic = np.zeros(c[:-1].shape, dtype=bool)
+        cubic[1:-1] = (c[:-3] == c[1:-2]) & (c[2:-1] == c[1:-2]) & (c[3:] == c[1:-2])
+        self._cubic = cubic
+
+    # ------------------------------------------------------------------ lookup
+    def _find_impl(self, config: Configuration) -> ContactPoints:
+        side = config.side
+        gy, yaw, roll = side * config.lateral_displacement, np.abs(config.yaw), side * config.roll
+        inside = self.lateral.inside(gy) & self.yaw.inside(yaw) & self.roll.inside(roll)
+        i, t = self.lateral.locate(gy)
+        j, p = self.yaw.locate(yaw)
+        k, q = self.roll.locate(roll)
+        uniform = inside & self._uniform[i, j, k]
+        parts = []
+        chosen = np.nonzero(uniform)[0]
+        if chosen.size:
+            values, count = self._interpolated_minima(i[chosen], t[chosen], j[chosen], p[chosen], k[chosen], q[chosen])
+            row, slot = np.nonzero(np.arange(self.width) < count[:, None])
+            # back from the stored half (alpha >= 0, left wheel) by the symmetries of section 3.1.1
+            sign_x = side * np.where(config.yaw[chosen] < 0.0, -1.0, 1.0)
+            x_w = values[row, slot, 0] * sign_x[row]
+            y_w = values[row, slot, 1] * side
+            parts.append(points_from_minima(self.pair, config, chosen[row], x_w, y_w))
+        transition = np.nonzero(inside & ~uniform)[0]
+        outside = np.nonzero(~inside)[0]
+        for subset, marked in ((transition, False), (outside, True)):
+            if subset.size:
+                parts.append(self._by_diff(config, subset, marked))
+        self.interpolated_configurations += chosen.size
+        self.exact_configurations += transition.size
+        self.fallback_configurations += outside.size
+        if len(parts) == 1:
+            return parts[0]
+        if not parts:
+            return points_from_minima(self.pair, config, np.zeros(0, int), np.zeros(0), np.zeros(0))
+        return ContactPoints.concatenate(parts, config.size)
+
+    def _interpolated_minima(self, i, t, j, p, k, q) -> tuple[np.ndarray, np.ndarray]:
+        """The interpolated (x_w, y_w) (m, width, 2) [m] of the stored half (left wheel, alpha >= 0)
+        in cells (i, j, k) at fractions (t, p, q) along (Gy, alpha, beta), and the number of
+        minima (m,) of those cells (the unused slots hold zeros)."""
+        m = i.size
+        gy_nodes = np.clip(i[:, None] + np.arange(-1, 3), 0, self.lateral.size - 1)            # (m, 4)
+        cubic = self._cubic[i[:, None, None], j[:, None, None] + [[0], [1]], k[:, None, None] + [[0, 1]]]  # (m, 2, 2)
+        linear = np.zeros((m, 4))
+        linear[:, 1], linear[:, 2] = 1.0 - t, t
+        w_gy = np.where(cubic[:, None], catmull_rom_weights(t)[:, :, None, None], linear[:, :, None, None])  # (m,4,2,2)
+        w_yaw = np.stack([1.0 - p, p], axis=-1)[:, None, :, None]
+        w_roll = np.stack([1.0 - q, q], axis=-1)[:, None, None, :]
+        weights = (w_gy * w_yaw * w_roll).reshape(m, 16)
+        nodes = ((gy_nodes[:, :, None, None] * self.yaw.size + j[:, None, None, None] + np.arange(2)[:, None])
+                 * self.roll.size + k[:, None, None, None] + np.arange(2)).reshape(m, 16)
+        values = np.einsum("mc,mcv->mv", weights, self._minima[nodes]).reshape(m, self.width, 2)
+        return values, self.count[i, j, k].astype(int)
+
+    def _by_diff(self, config: Configuration, subset, marked: bool) -> ContactPoints:
+        """DIFF's points of configurations ``subset``, numbered as in ``config``."""
+        gz = None if config.vertical_position is None else config.vertical_position[subset]
+        part = Configuration(config.lateral_displacement[subset], config.yaw[subset], config.roll[subset], gz,
+                             config.side)
+        points = self.diff._find_impl(part)
+        points.config = subset[points.config]
+        points.n_configurations = config.size
+        points.fallback[:] = marked
+        return points
