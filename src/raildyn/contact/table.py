@@ -24,14 +24,23 @@ the faces of adjacent interpolated cells.
 
 Cells whose corners disagree on the number of minima (a minimum appears or vanishes inside: the
 tread/flange transitions) are computed by DIFF itself -- exact, so nothing is marked, but counted
-in :attr:`Table.exact_configurations`. Outside the table's range the configuration is computed by
-DIFF too and its points are marked ``fallback=True``; nothing is extrapolated.
+in :attr:`Table.exact_configurations`. So are the cells whose interpolant misses DIFF at the
+cell's centre (checked while building: by more than 0.05 mm in x_w or y_w, or 0.05 um in the
+vertical gap): there the contact jumps inside the cell (tread to flange root with the same number
+of minima at the corners) or sweeps across the flange root faster than the grid resolves. The
+second minimum of a two-point contact is never a far-away ghost here (all are within 0.3 mm of
+the deepest on S1002/UIC60), so these cells cannot be avoided by dropping minima that cannot touch.
+Outside the table's range the configuration is computed by DIFF too and its points are marked
+``fallback=True``; nothing is extrapolated.
 
 Options (SI): the table covers |Gy| <= ``lateral_range`` (13 mm) with step ``lateral_step``
 (0.1 mm), |alpha| <= ``yaw_range`` (0.012 rad) with step ``yaw_step`` (1 mrad) and
 |beta| <= ``roll_range`` (0.01 rad) with step ``roll_step`` (0.5 mrad). These defaults cover the
-paper's Table 9 ranges and what vehicle dynamics sees (flange contact at |Gy| ~ 12 mm); the steps
-were chosen by measuring the interpolation error against DIFF (benchmarks/bench_table.py). The
+paper's Table 9 ranges and what vehicle dynamics sees (flange contact at |Gy| ~ 12 mm): 139,113
+nodes and 124,800 cell centres of DIFF, built in about 45 s on one core, 89 % of the cells
+interpolated (S1002/UIC60 at 1/40). The steps were chosen by measuring against DIFF
+(benchmarks/bench_table.py): halving all three steps from (0.2 mm, 2 mrad, 1 mrad) raised the
+interpolated share of the cells from 57 % to 80 % (at a 0.01 mm centre tolerance). The
 table is built once per placed geometry and these options, and reused from the on-disk cache
 (:mod:`~raildyn.contact.cache`); a build prints one progress line on stderr.
 """
