@@ -8,7 +8,14 @@ longitudinal shift (which moves the frame), y and z the displacement of the cent
 R_b = F(s_b) Rz(yaw) Ry(pitch) Rx(roll). For a wheelset this is exactly the paper's
 o_r^w = (0, Gy, Gz) and [R2] = Rz(alpha) Rx(beta) of eq (8); its pitch is not a degree of freedom
 (a wheelset is a body of revolution): its rotation about the axle is carried by the spin speed
-omega = V/r0 + spin, a degree of freedom of its own. The car body's x is held at 0: the vehicle is
+omega = V/r0 + spin. The spin perturbation is, by ``WheelRailSettings.wheelset_spin``, either
+``dynamic`` -- a degree of freedom of its own, I_y spin' = a . M -- or ``quasi-static`` (default):
+solved in every evaluation so that the moments about the axle balance, a . M = 0. The spin mode
+relaxes with the time constant I_y V / (2 f_11 r0^2), about 0.2 ms at 40 km/h, two orders faster
+than any motion of interest; as a degree of freedom it is the stiffest of the model (eigenvalue
+-5155 1/s on the Manchester Wagon) and limits an explicit method's step to 0.6 ms, quasi-static
+the contact bounce (1500 rad/s) allows about 2 ms. The balance is solved by two secant steps on
+the creep moment, which is monotone in the spin (``_balance_spin``). The car body's x is held at 0: the vehicle is
 moved along the track at the constant speed V through it.
 
 Kinematics are exact in the track geometry (positions of attachment points in the fixed frame,
@@ -26,7 +33,7 @@ Equations (Newton-Euler, small relative rotations, body axes taken as frame axes
 
     m q''_xyz = F^T (F_total/m + g) - F^T (V^2 kappa n_h)      n_h horizontal normal to the curve centre
     I w'      = F^T (M_total + M_gyro)                           M_gyro = -(F w) x I_y omega a
-    I_y spin' = a . M_total                                       wheelsets, a the axle direction
+    I_y spin' = a . M_total  (dynamic)   or   a . M_total = 0  (quasi-static)   a the axle direction
 
 Neglected, and why: Coriolis and frame-centripetal terms of the relative motion, and the change of
 the frame axes in which w is written, all of order (V kappa)^2 or V kappa times a relative rate
@@ -48,11 +55,20 @@ import numpy as np
 from .contact import backend_for
 from .contact.creep import creepages, get_creep_model
 from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_contact, hertz_stiffness, normal_force, relative_curvatures
-from .errors import ContactError
+from .errors import ContactError, OptionError
 
 GRAVITY = 9.81  # [m/s^2]
 _E_Y = np.array([0.0, 1.0, 0.0])
 _MIN_CURVATURE = 1e-3  # [1/m] floor of the relative lateral curvature B (conformal contact)
+
+
+def _secant(x0, m0, x1, m1):
+    """Secant step towards m = 0 from (x0, m0), (x1, m1), where m falls with x; x1 is kept where
+    the slope is not negative (no creep contact: nothing to balance)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope = (m1 - m0) / (x1 - x0)
+    falling = slope < 0.0
+    return np.where(falling, x1 - m1 / np.where(falling, slope, 1.0), x1)
 
 
 def cross(a, b) -> np.ndarray:
@@ -156,13 +172,22 @@ class WheelRailSettings:
     #: the Manchester Wagon's leading wheelset bounces after its flange impact at the S-curve's
     #: entry (Q between 0 and 550 kN); with 10 s/m Q peaks at 115 kN and settles within 0.1 s.
     normal_damping: float = 10.0
+    #: "quasi-static" or "dynamic": how the wheelsets' spin perturbation is found (module docstring)
+    wheelset_spin: str = "quasi-static"
+
+
+#: the allowed values of WheelRailSettings.wheelset_spin
+SPIN_MODELS = ("quasi-static", "dynamic")
+#: [rad/s] the first secant step of the quasi-static spin balance (spin perturbations on curves
+#: are V dr / (2 r0^2) ~ 0.1 rad/s)
+_SPIN_PROBE = 0.01
 
 
 class VehicleModel:
     """Right-hand side of the vehicle's equations of motion on a track (module docstring).
 
-    State vector: q (n, 6), q' (n, 6) flattened, then the wheelsets' spin perturbations (w,)
-    [rad/s] about V/r0.
+    State vector: q (n, 6), q' (n, 6) flattened, then, with a dynamic wheelset spin, the
+    wheelsets' spin perturbations (w,) [rad/s] about V/r0.
     """
 
     def __init__(self, assembly: Assembly, track, wheel_rail: WheelRailSettings, speed: float, start: float = 0.0):
@@ -185,13 +210,18 @@ class VehicleModel:
         if cars:
             self.locked[max(cars, key=lambda i: assembly.mass[i]), 0] = True
         self.locked[assembly.wheelsets, 4] = True
+        if wheel_rail.wheelset_spin not in SPIN_MODELS:
+            raise OptionError(f"{wheel_rail.wheelset_spin!r} is not recognized in option 'wheelset_spin'. "
+                              f"Possible values are {list(SPIN_MODELS)}")
+        #: number of spin states: one per wheelset if the spin is a degree of freedom, else none
+        self.spin_states = assembly.wheelsets.size if wheel_rail.wheelset_spin == "dynamic" else 0
         self.creep_enabled = True
         self.evaluations = 0
 
     # ------------------------------------------------------------------ state layout
     @property
     def state_size(self) -> int:
-        return 12 * self.a.size + self.a.wheelsets.size
+        return 12 * self.a.size + self.spin_states
 
     def unpack(self, state):
         n = self.a.size
@@ -223,7 +253,7 @@ class VehicleModel:
         attitude = frame @ small_rotation(q[:, 3], q[:, 4], q[:, 5])
         omega = np.einsum("nij,nj->ni", frame, v[:, 3:6])  # absolute, from its frame-axes components
         axle = attitude[self.a.wheelsets] @ _E_Y
-        spin_speed = self.speed / a.radius + spin
+        spin_speed = self.speed / a.radius + (spin if self.spin_states else 0.0)
         omega_total = omega.copy()
         omega_total[a.wheelsets] += spin_speed[:, None] * axle
         return dict(s=s, frame=frame, kappa=kappa, omega_frame=omega_frame, position=position, velocity=velocity, attitude=attitude,
@@ -283,8 +313,12 @@ class VehicleModel:
         return (np.einsum("kji,kj->ki", axes, upper - lower), np.einsum("kji,kj->ki", axes, upper_velocity - lower_velocity), axes)
 
     # ------------------------------------------------------------------ wheel-rail contact
-    def contact(self, kin, q):
-        """Contact forces and moments (world) on each wheelset and a record of every contact point."""
+    def contact(self, kin, q, axle_moment=None):
+        """Contact forces and moments (world) on each wheelset and a record of every contact point.
+
+        With a quasi-static wheelset spin, ``axle_moment`` (w,) [N m] is the moment of the other
+        forces about each axle; the spin perturbation that balances it is solved here and written
+        into ``kin`` (``spin_speed``, ``omega_total``)."""
         a, wr = self.a, self.wr
         ws = a.wheelsets
         w = ws.size
@@ -305,23 +339,41 @@ class VehicleModel:
         t_lat = cross(normal, t_long)
         body = ws[wheelset]
         point_velocity = kin["velocity"][body] + cross(kin["omega_total"][body], arm)
-        penetration_rate = -np.einsum("ki,ki->k", point_velocity, normal)
+        penetration_rate = -np.einsum("ki,ki->k", point_velocity, normal)  # the spin moves points along the surface
         A, B = relative_curvatures(points.wheel_curvature[:, 0], points.wheel_curvature[:, 1],
                                    points.rail_curvature[:, 0], points.rail_curvature[:, 1])
         B = np.maximum(B, _MIN_CURVATURE)
         K = hertz_stiffness(A, B, wr.youngs_modulus, wr.poisson)
         N = normal_force(points.penetration, penetration_rate, K, K * wr.normal_damping)
+        axle = kin["axle"][wheelset]
+        f_normal = N[:, None] * normal
         if self.creep_enabled and points.size:
             ellipse = hertz_contact(A, B, N, wr.youngs_modulus, wr.poisson)
-            xi_x, xi_y, phi = creepages(np.einsum("ki,ki->k", point_velocity, t_long),
-                                        np.einsum("ki,ki->k", point_velocity, t_lat),
-                                        np.einsum("ki,ki->k", kin["omega_total"][body], normal), self.speed)
-            creep = self.creep.forces(xi_x, xi_y, phi, ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N,
-                                      wr.friction, self.shear_modulus, wr.poisson, rolling_speed=self.speed)
-            fx, fy, mz = creep.longitudinal, creep.lateral, creep.spin_moment
+            spin_velocity = cross(axle, arm)  # point velocity per unit spin perturbation
+
+            def creep_forces(delta):
+                """Creep forces (..., k, 3) and spin moments (..., k) with the spin perturbations
+                delta (..., w) added (leading axes: several trial perturbations in one call)."""
+                velocity = point_velocity + delta[..., wheelset, None] * spin_velocity
+                omega = kin["omega_total"][body] + delta[..., wheelset, None] * axle
+                xi_x, xi_y, phi = creepages(np.einsum("...ki,ki->...k", velocity, t_long),
+                                            np.einsum("...ki,ki->...k", velocity, t_lat),
+                                            np.einsum("...ki,ki->...k", omega, normal), self.speed)
+                creep = self.creep.forces(xi_x, xi_y, phi, ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N,
+                                          wr.friction, self.shear_modulus, wr.poisson, rolling_speed=self.speed)
+                return creep.longitudinal[..., None] * t_long + creep.lateral[..., None] * t_lat, creep.spin_moment
+
+            if self.spin_states:
+                delta = np.zeros(w)
+            else:
+                delta = self._balance_spin(creep_forces, wheelset, arm, normal, axle, f_normal, axle_moment)
+                kin["spin_speed"] = kin["spin_speed"] + delta
+                kin["omega_total"] = kin["omega_total"].copy()
+                kin["omega_total"][ws] += delta[:, None] * kin["axle"]
+            f_creep, mz = creep_forces(delta)
         else:
-            fx = fy = mz = np.zeros(points.size)
-        f = N[:, None] * normal + fx[:, None] * t_long + fy[:, None] * t_lat
+            f_creep, mz = np.zeros((points.size, 3)), np.zeros(points.size)
+        f = f_normal + f_creep
         m = cross(arm, f) + mz[:, None] * normal
         force, moment = np.zeros((a.size, 3)), np.zeros((a.size, 3))
         np.add.at(force, body, f)
@@ -332,6 +384,25 @@ class VehicleModel:
                       contact_angle=points.contact_angle, rolling_radius=points.rolling_radius)
         return force, moment, record
 
+    def _balance_spin(self, creep_forces, wheelset, arm, normal, axle, f_normal, axle_moment):
+        """Spin perturbations (w,) [rad/s] at which the moments about each axle balance:
+        a . (sum of arm x f + mz n over its contacts) + axle_moment = 0. The creep moment falls
+        monotonically with the spin (more spin, more braking creepage), nearly linearly until the
+        creep saturates: two secant steps from 0 and _SPIN_PROBE (evaluated in one call)."""
+        w = self.a.wheelsets.size
+        per_wheelset = np.zeros((wheelset.size, w))
+        per_wheelset[np.arange(wheelset.size), wheelset] = 1.0
+
+        def moment(delta):
+            f_creep, mz = creep_forces(delta)
+            m = np.einsum("ki,...ki->...k", axle, cross(arm, f_normal + f_creep) + mz[..., None] * normal)
+            return m @ per_wheelset + axle_moment
+
+        x0, x1 = np.zeros(w), np.full(w, _SPIN_PROBE)
+        m0, m1 = moment(np.stack([x0, x1]))
+        x2 = _secant(x0, m0, x1, m1)
+        return _secant(x1, m1, x2, moment(x2))
+
     # ------------------------------------------------------------------ right-hand side
     def accelerations(self, t, state, record: dict | None = None):
         """d(state)/dt; if ``record`` is a dict it receives the contact record of this evaluation."""
@@ -341,14 +412,14 @@ class VehicleModel:
         q = np.where(self.locked, 0.0, q)
         kin = self.kinematics(t, q, v, spin)
         f_s, m_s = self.suspension(kin)
-        f_c, m_c, contact = self.contact(kin, q)
+        ws = a.wheelsets
+        f_c, m_c, contact = self.contact(kin, q, np.einsum("ki,ki->k", kin["axle"], m_s[ws]))
         if record is not None:
             record.update(contact)
             record["kinematics"] = kin
         frame = kin["frame"]
         force = f_s + f_c + a.mass[:, None] * np.array([0.0, 0.0, -GRAVITY])
         moment = m_s + m_c
-        ws = a.wheelsets
         spin_momentum = (a.inertia[ws, 1] * kin["spin_speed"])[:, None] * kin["axle"]
         moment[ws] -= cross(kin["omega"][ws], spin_momentum)  # gyroscopic moment of the spinning axle
         # frame acceleration: V^2 kappa towards the curve centre, horizontal
@@ -357,7 +428,7 @@ class VehicleModel:
         linear = np.einsum("nji,nj->ni", frame, force / a.mass[:, None] - centripetal)
         angular = np.einsum("nji,nj->ni", frame, moment) / a.inertia
         acceleration = np.where(self.locked, 0.0, np.column_stack([linear, angular]))
-        spin_rate = np.einsum("ki,ki->k", kin["axle"], moment[ws]) / a.inertia[ws, 1]
+        spin_rate = np.einsum("ki,ki->k", kin["axle"], moment[ws]) / a.inertia[ws, 1] if self.spin_states else []
         rates = v.copy()
         rates[:, 3:6] -= np.einsum("nji,nj->ni", frame, kin["omega_frame"])  # relative = absolute - frame's
         return self.pack(np.where(self.locked, 0.0, rates), acceleration, spin_rate)
@@ -383,7 +454,7 @@ class VehicleModel:
         unknown[:, [2, 3, 4]] = True
         unknown &= ~self.locked
         creep, self.creep_enabled = self.creep_enabled, False
-        spin0 = np.zeros(self.a.wheelsets.size)
+        spin0 = np.zeros(self.spin_states)
 
         held = np.zeros((n, 6))
         held[:, 1] = lateral_displacement
@@ -404,7 +475,9 @@ class VehicleModel:
             raise ContactError(f"static equilibrium not found: {solution.message} (residual {np.max(np.abs(solution.fun)):.3g} m/s^2)")
         q = held.copy()
         q[unknown] = solution.x
-        # roll without longitudinal creepage: spin speed V / (mean rolling radius of the wheelset)
+        if not self.spin_states:
+            return self.pack(q, np.zeros((n, 6)), spin0)
+        # a dynamic spin starts rolling without longitudinal creepage: V / (mean rolling radius)
         record: dict = {}
         self.accelerations(t, self.pack(q, np.zeros((n, 6)), spin0), record)
         radius = np.array([np.mean(record["rolling_radius"][record["wheelset"] == j]) for j in range(spin0.size)])

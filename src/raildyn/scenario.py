@@ -26,6 +26,9 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
       poisson: 0.28           # Poisson's ratio in [0, 0.5); default steel's
       normal_damping: 10 s/m  # Hunt-Crossley coefficient c of N = K p^1.5 (1 + c p') [s/m], >= 0;
                               # default: WheelRailSettings' (10 s/m, see dynamics.py)
+      wheelset_spin: quasi-static
+                              # quasi-static (moments about the axle balance) or dynamic (a degree
+                              # of freedom); default quasi-static (dynamics.py explains)
     run:                      # required: exactly one of duration and distance
       duration: 19 s          # simulated time, > 0
       distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed)
@@ -36,8 +39,8 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
                               # sideways shift of every body at t = 0 (kinematic-oscillation runs);
                               # default 0
     solver:                   # optional; defaults from raildyn.simulation.SolverSettings
-      method: BDF             # one of raildyn.simulation.SOLVERS (RK45, DOP853, BDF, Radau);
-                              # default BDF; RK45 at running speeds (simulation.py explains)
+      method: RK45            # one of raildyn.simulation.SOLVERS (RK45, DOP853, BDF, Radau);
+                              # default RK45; BDF at low speed (simulation.py explains)
       rtol: 1e-4              # relative tolerance, > 0
       atol_position: 1e-7     # absolute tolerance of positions [m, rad], > 0
       atol_velocity: 1e-5     # of velocities [m/s, rad/s], > 0
@@ -114,6 +117,7 @@ class Scenario:
     youngs_modulus: float
     poisson: float
     normal_damping: float
+    wheelset_spin: str
     pair: Any
     solver: Any = None
     derailment: Any = None
@@ -135,7 +139,8 @@ class Scenario:
                         "wheel": self.wheel, "rail": str(self.track.rail_resolved),
                         "laying_angle [rad]": self.track.laying_angle, "gauge [m]": self.track.gauge,
                         "nominal_radius [m]": self.pair.nominal_radius, "youngs_modulus [Pa]": self.youngs_modulus,
-                        "poisson": self.poisson, "normal_damping [s/m]": self.normal_damping},
+                        "poisson": self.poisson, "normal_damping [s/m]": self.normal_damping,
+                        "wheelset_spin": self.wheelset_spin},
             "solver": dataclasses.asdict(self.solver),
             "derailment": dataclasses.asdict(self.derailment),
             "outputs": {"folder": str(self.output_folder)},
@@ -206,7 +211,7 @@ def _bounded(section: Section, key: str, default: float, low: float, high: float
 def _read_contact(top: Section, source: Path) -> dict:
     from .contact import backend_names
     from .contact.creep import CREEP_MODELS
-    from .dynamics import WheelRailSettings
+    from .dynamics import SPIN_MODELS, WheelRailSettings
     from .profiles import load_wheel
 
     defaults = _defaults(WheelRailSettings)
@@ -217,6 +222,7 @@ def _read_contact(top: Section, source: Path) -> dict:
         "friction": _bounded(section, "friction", defaults["friction"], 0.0, 1.0),
         "youngs_modulus": section.quantity("youngs_modulus", "pressure", defaults["youngs_modulus"], positive=True),
         "poisson": _bounded(section, "poisson", defaults["poisson"], 0.0, 0.5, high_open=True),
+        "wheelset_spin": section.choice("wheelset_spin", SPIN_MODELS, defaults["wheelset_spin"]),
     }
     values["normal_damping"] = section.quantity("normal_damping", "inverse speed", defaults["normal_damping"],
                                                 nonnegative=True)
@@ -471,7 +477,7 @@ class Simulation:
         settings = WheelRailSettings(pair=scenario.pair, contact_method=self.contact_method,
                                      creep_model=self.creep_model, friction=scenario.friction,
                                      youngs_modulus=scenario.youngs_modulus, poisson=scenario.poisson,
-                                     normal_damping=scenario.normal_damping)
+                                     normal_damping=scenario.normal_damping, wheelset_spin=scenario.wheelset_spin)
         try:
             results = simulate(Assembly.from_vehicle(scenario.vehicle), scenario.track, settings, scenario.speed,
                                scenario.duration, scenario.start, scenario.solver, scenario.derailment,

@@ -60,7 +60,7 @@ class SolverSettings:
     """``method`` one of :data:`SOLVERS`; ``rtol`` [-]; absolute tolerances of positions [m, rad],
     velocities [m/s, rad/s] and spin speeds [rad/s]; ``max_step`` [s]; ``output_step`` [s]."""
 
-    method: str = "BDF"
+    method: str = "RK45"
     rtol: float = 1e-4
     atol_position: float = 1e-7
     atol_velocity: float = 1e-5
@@ -168,9 +168,9 @@ class Integration:
         import scipy.integrate
 
         model, settings = self.model, self.solver
-        n, w = model.a.size, model.a.wheelsets.size
+        n = model.a.size
         atol = np.concatenate([np.full(6 * n, settings.atol_position), np.full(6 * n, settings.atol_velocity),
-                               np.full(w, settings.atol_spin)])
+                               np.full(model.spin_states, settings.atol_spin)])
         solver = getattr(scipy.integrate, settings.method)(
             model.accelerations, 0.0, state, duration, rtol=settings.rtol, atol=atol, max_step=settings.max_step,
             first_step=settings.first_step,
@@ -208,19 +208,22 @@ class Integration:
 
     def jacobian_sparsity(self) -> np.ndarray:
         """Which state components can change which derivatives: each body's motion depends on the
-        bodies it is connected to by an element, and a wheelset's also on its spin."""
+        bodies it is connected to by an element, its rotation rates also on its own x and x' (the
+        frame's rotation V kappa(s)), and a dynamic spin on its wheelset's motion."""
         a = self.model.a
-        n, w = a.size, a.wheelsets.size
+        n, w = a.size, self.model.spin_states
         coupled = np.eye(n, dtype=bool)
         for pairs in (a.bushing_bodies, a.stop_bodies, a.spring_bodies):
             for i, j in pairs:
                 coupled[i, j] = coupled[j, i] = True
         body = np.eye(6, dtype=bool)
+        body[3:6, 0] = True
         dv = np.kron(coupled, np.ones((6, 6), dtype=bool))
         sparsity = np.zeros((12 * n + w, 12 * n + w), dtype=bool)
-        sparsity[: 6 * n, 6 * n: 12 * n] = np.kron(np.eye(n, dtype=bool), body)  # q' = v
+        sparsity[: 6 * n, 6 * n: 12 * n] = np.kron(np.eye(n, dtype=bool), body)  # q' = v - frame rotation
+        sparsity[: 6 * n, : 6 * n] = np.kron(np.eye(n, dtype=bool), body & ~np.eye(6, dtype=bool))
         sparsity[6 * n: 12 * n, : 12 * n] = np.hstack([dv, dv])
-        for k, i in enumerate(a.wheelsets):
+        for k, i in enumerate(a.wheelsets[:w]):
             rows = slice(6 * n + 6 * i, 6 * n + 6 * i + 6)
             sparsity[rows, 12 * n + k] = True
             sparsity[12 * n + k, 6 * i: 6 * i + 6] = True

@@ -7,7 +7,7 @@ import pytest
 from raildyn.contact import WheelRailPair
 from raildyn.contact.conicity import equivalent_conicity, klingel_wavelength, rolling_radius_difference
 from raildyn.dynamics import GRAVITY, Assembly, VehicleModel, WheelRailSettings
-from raildyn.simulation import simulate
+from raildyn.simulation import SolverSettings, simulate
 from raildyn.track import Track
 from raildyn.vehicle import Vehicle
 
@@ -15,11 +15,13 @@ MM = 1e-3
 PAIR = WheelRailPair(laying_angle=1 / 40)
 
 
-def test_static_equilibrium_carries_the_weight_symmetrically():
+@pytest.mark.parametrize("spin", ["quasi-static", "dynamic"])
+def test_static_equilibrium_carries_the_weight_symmetrically(spin):
     vehicle = Vehicle.from_yaml("vehicles/manchester_wagon.yaml")
     assembly = Assembly.from_vehicle(vehicle)
     model = VehicleModel(assembly, Track.from_yaml("tracks/straight_1km.yaml"),
-                         WheelRailSettings(pair=PAIR, creep_model="kalker-linear"), speed=40 / 3.6, start=100.0)
+                         WheelRailSettings(pair=PAIR, creep_model="kalker-linear", wheelset_spin=spin), speed=40 / 3.6,
+                         start=100.0)
     state = model.static_equilibrium()
     model.creep_enabled = False  # at rest: no creep forces
     record = {}
@@ -35,7 +37,30 @@ def test_static_equilibrium_carries_the_weight_symmetrically():
         assert abs(left / (weight / 8) - 1) < 1e-3
     # the bodies are at rest: every acceleration vanishes
     _, v_dot, spin_dot = model.unpack(model.accelerations(0.0, state))
-    assert np.max(np.abs(v_dot[:, :3])) < 1e-6 and np.max(np.abs(spin_dot)) < 1e-6
+    assert np.max(np.abs(v_dot[:, :3])) < 1e-6 and np.all(np.abs(spin_dot) < 1e-6)
+    assert spin_dot.size == (4 if spin == "dynamic" else 0)
+
+
+@pytest.mark.parametrize("creep_model", ["kalker-linear", "shen-hedrick-elkins"])
+def test_quasi_static_spin_balances_the_moments_about_the_axle(creep_model):
+    # the quasi-static spin of a shifted, yawed wheelset is where the dynamic model's spin
+    # acceleration vanishes (an independent evaluation of a . M / I_y)
+    assembly = Assembly.from_vehicle(Vehicle.from_yaml("vehicles/single_wheelset.yaml"))
+    track = Track.from_yaml("tracks/straight_1km.yaml")
+    models = {spin: VehicleModel(assembly, track, WheelRailSettings(pair=PAIR, creep_model=creep_model, wheelset_spin=spin),
+                                 speed=10.0, start=20.0) for spin in ("quasi-static", "dynamic")}
+    q, v, _ = models["quasi-static"].unpack(models["quasi-static"].static_equilibrium(lateral_displacement=4 * MM))
+    q[0, 5] = 2e-3  # yaw [rad]
+    v[0, 1] = 0.01  # lateral velocity [m/s]
+    record = {}
+    models["quasi-static"].accelerations(0.0, models["quasi-static"].pack(q, v, []), record)
+    spin = record["kinematics"]["spin_speed"] - 10.0 / assembly.radius
+    dynamic = models["dynamic"]
+    balanced = dynamic.unpack(dynamic.accelerations(0.0, dynamic.pack(q, v, spin)))[2]
+    detuned = dynamic.unpack(dynamic.accelerations(0.0, dynamic.pack(q, v, spin + 0.01)))[2]
+    assert abs(spin[0]) > 1e-3                       # the rolling-radius difference makes it non-trivial
+    # distance [rad/s] from the balance, with the slope of a . M / I_y in the spin from the detuned point
+    assert abs(balanced[0]) / abs((detuned[0] - balanced[0]) / 0.01) < 1e-4
 
 
 def test_free_wheelset_oscillates_with_klingels_wavelength():
@@ -43,7 +68,8 @@ def test_free_wheelset_oscillates_with_klingels_wavelength():
     amplitude = 3 * MM
     results = simulate(assembly, Track.from_yaml("tracks/straight_1km.yaml"),
                        WheelRailSettings(pair=PAIR, creep_model="kalker-linear"), speed=10.0, duration=2.0,
-                       start=20.0, initial_lateral_displacement=amplitude)
+                       start=20.0, initial_lateral_displacement=amplitude,
+                       solver=SolverSettings(method="BDF"))  # one body at low speed: the implicit method is faster
     assert results.success, results.message
     y = results["wheelset_1.lateral_displacement [m]"]
     distance = results["distance [m]"]
