@@ -1,6 +1,7 @@
 """Simulation speed: wall time per simulated second of the Manchester Wagon on the paper's S-curve,
 for each contact method, on a short stretch (the vehicle entering the first curve, where the
-solver works hardest). Run `python benchmarks/bench_simulation.py [--duration 1.0] [--methods DIFF,DIST]`.
+solver works hardest), or the whole 19 s run with --full. Run from the repository root:
+`python benchmarks/bench_simulation.py [--duration 1.0 | --full] [--methods DIFF,DIST,TABLE,NN]`.
 
 Targets (issue 5): <= 1 with the fastest backend, <= 3 with DIFF computed online.
 """
@@ -18,17 +19,22 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=1.0, help="simulated seconds [s]")
     parser.add_argument("--start-distance", type=float, default=26.0, help="metres already travelled at t = 0")
     parser.add_argument("--methods", default="DIFF,DIST")
+    parser.add_argument("--full", action="store_true", help="the whole scenario (19 s simulated)")
     args = parser.parse_args()
     scenario = raildyn.load_scenario("scenarios/manchester_s_curve.yaml")
-    scenario.duration = args.duration
-    scenario.start += args.start_distance
+    if not args.full:
+        scenario.duration = args.duration
+        scenario.start += args.start_distance
     for method in args.methods.split(","):
         start = time.perf_counter()
         results = raildyn.Simulation(scenario, contact=method).run()
         wall = time.perf_counter() - start
         simulated = results["time [s]"][-1]
-        print(f"{method:>8}: {simulated:.2f} s simulated in {wall:.1f} s wall: {wall / simulated:.1f} wall/simulated "
-              f"({results.metadata['rhs_evaluations']} right-hand sides; {results.message})")
+        meta = results.metadata
+        print(f"{method:>8}: {simulated:.2f} s simulated in {wall:.1f} s wall: {wall / simulated:.1f} wall/simulated; "
+              f"{meta['steps']} steps ({1e3 * simulated / max(meta['steps'], 1):.2f} ms each), "
+              f"{meta['rhs_evaluations']} right-hand sides ({1e3 * wall / meta['rhs_evaluations']:.2f} ms each); "
+              f"{results.message}")
 
 
 if __name__ == "__main__":

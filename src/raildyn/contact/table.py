@@ -174,10 +174,10 @@ class Table(ContactBackend):
         index, x, y = [], [], []
         for block in chunks(G.size, _BUILD_BLOCK):
             config = Configuration(G[block], A[block], B[block], None, 1.0)
-            found = self.diff.minima(config, config.rotation())
-            index.append(found[0] + block.start)
-            x.append(found[1])
-            y.append(found[2])
+            found, _, trace = self.diff.minima(config, config.rotation())
+            index.append(found + block.start)
+            x.append(trace.x)
+            y.append(trace.y)
             progress.advance(G[block].size)
         index, x, y = (np.concatenate(a) for a in (index, x, y))
         order = np.lexsort((y, index))
