@@ -62,13 +62,14 @@ _E_Y = np.array([0.0, 1.0, 0.0])
 _MIN_CURVATURE = 1e-3  # [1/m] floor of the relative lateral curvature B (conformal contact)
 
 
-def _secant(x0, m0, x1, m1):
-    """Secant step towards m = 0 from (x0, m0), (x1, m1), where m falls with x; x1 is kept where
-    the slope is not negative (no creep contact: nothing to balance)."""
+def _secant(x0, m0, x1, m1, limit):
+    """Secant step towards m = 0 from (x0, m0), (x1, m1) for m falling with x: the slope is taken
+    at least _SPIN_SLOPE_FLOOR steep and the result kept within [-limit, limit], so the step is a
+    continuous function of its inputs (an integrator needs that) and stays bounded where m hardly
+    depends on x."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        slope = (m1 - m0) / (x1 - x0)
-    falling = slope < 0.0
-    return np.where(falling, x1 - m1 / np.where(falling, slope, 1.0), x1)
+        slope = np.where(x1 != x0, (m1 - m0) / (x1 - x0), 0.0)
+    return np.clip(x1 - m1 / np.minimum(slope, -_SPIN_SLOPE_FLOOR), -limit, limit)
 
 
 def cross(a, b) -> np.ndarray:
@@ -181,6 +182,13 @@ SPIN_MODELS = ("quasi-static", "dynamic")
 #: [rad/s] the first secant step of the quasi-static spin balance (spin perturbations on curves
 #: are V dr / (2 r0^2) ~ 0.1 rad/s)
 _SPIN_PROBE = 0.01
+#: [N m s/rad] floor of the secant's |dM/d spin|: about 3 % of the unsaturated tread value
+#: 2 f_11 r0^2 / V (4e5 at 40 km/h). Where every contact of a wheelset saturates, the moment
+#: hardly depends on the spin, and a bare secant step would send it far away
+_SPIN_SLOPE_FLOOR = 1.0e4
+#: the largest quasi-static spin perturbation, as a longitudinal slip at r0: 5 % (the creep
+#: forces have long saturated there)
+_SPIN_SLIP_LIMIT = 0.05
 
 
 class VehicleModel:
@@ -388,7 +396,8 @@ class VehicleModel:
         """Spin perturbations (w,) [rad/s] at which the moments about each axle balance:
         a . (sum of arm x f + mz n over its contacts) + axle_moment = 0. The creep moment falls
         monotonically with the spin (more spin, more braking creepage), nearly linearly until the
-        creep saturates: two secant steps from 0 and _SPIN_PROBE (evaluated in one call)."""
+        creep saturates: two secant steps from 0 and _SPIN_PROBE (evaluated in one call), safeguarded
+        by :func:`_secant`."""
         w = self.a.wheelsets.size
         per_wheelset = np.zeros((wheelset.size, w))
         per_wheelset[np.arange(wheelset.size), wheelset] = 1.0
@@ -398,10 +407,11 @@ class VehicleModel:
             m = np.einsum("ki,...ki->...k", axle, cross(arm, f_normal + f_creep) + mz[..., None] * normal)
             return m @ per_wheelset + axle_moment
 
+        limit = _SPIN_SLIP_LIMIT * self.speed / self.a.radius
         x0, x1 = np.zeros(w), np.full(w, _SPIN_PROBE)
         m0, m1 = moment(np.stack([x0, x1]))
-        x2 = _secant(x0, m0, x1, m1)
-        return _secant(x1, m1, x2, moment(x2))
+        x2 = _secant(x0, m0, x1, m1, limit)
+        return _secant(x1, m1, x2, moment(x2), limit)
 
     # ------------------------------------------------------------------ right-hand side
     def accelerations(self, t, state, record: dict | None = None):
