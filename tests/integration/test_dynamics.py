@@ -107,3 +107,26 @@ def test_steady_curving_balances_the_centrifugal_force():
     # |y_w| < 725 mm, i.e. S < -25 mm from the taping line (S1002's throat and flange)
     wheel_y = np.column_stack([results[f"wheelset_1.left.contact_{k}.wheel_y [m]"][settled] for k in (1, 2, 3)])
     assert np.all(np.nanmin(np.abs(wheel_y), axis=1) < 0.725)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("other", ["DIST", "TABLE", "NN"])
+def test_s_curve_runs_through_and_agrees_with_diff(other, tmp_path):
+    # the paper's Table 8 run with DIFF and with another contact method: both complete, and the
+    # car body's lateral displacement agrees within 1 mm RMS; for DIST (the other semi-analytic
+    # method) Q and Y of every wheel within 5 % RMS of their peaks (issue 5)
+    import raildyn
+    from raildyn.contact import backend_names
+    from raildyn.scenario import compare_results
+
+    if other not in backend_names():
+        pytest.skip(f"{other} is not registered")
+    scenario = raildyn.load_scenario("scenarios/manchester_s_curve.yaml")
+    runs = [raildyn.Simulation(scenario, contact=method).run() for method in ("DIFF", other)]
+    for run in runs:
+        assert run.success, run.message
+    wheels = [f"wheelset_{j}.{side}" for j in range(1, 5) for side in ("left", "right")]
+    rows = [compare_results(runs, wheel=wheel)[1] for wheel in wheels]
+    assert rows[0]["lateral_displacement [mm]"] < 1.0
+    if other == "DIST":
+        assert max(max(row["Q [%]"], row["Y [%]"]) for row in rows) < 5.0, rows

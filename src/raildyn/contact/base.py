@@ -32,6 +32,9 @@ from ..errors import ContactError, OptionError
 from .pair import WheelRailPair
 
 SIDES = {"left": 1.0, "right": -1.0}
+#: [rad] largest |yaw| and |roll| a search accepts: ten times the paper's Table 1 range (pi/180),
+#: far beyond derailment. Beyond 90 deg the left wheel would stand over the right rail.
+MAX_ANGLE = 0.2
 
 
 @dataclass(frozen=True)
@@ -204,6 +207,11 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
         if not np.all(np.isfinite(a)):
             bad = a[~np.isfinite(a)][0]
             raise ContactError(f"{name} = {bad} is not a finite number; contact detection needs finite inputs")
+    for name, a in zip(("yaw", "roll"), arrays[1:3]):
+        if a.size and np.max(np.abs(a)) > MAX_ANGLE:
+            bad = a[np.argmax(np.abs(a))]
+            raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= {MAX_ANGLE} rad "
+                               f"(a wheelset turned this far is off the track)")
     gz = arrays[3] if vertical_position is not None else None
     return Configuration(arrays[0], arrays[1], arrays[2], gz, SIDES[side])
 

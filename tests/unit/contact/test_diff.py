@@ -180,6 +180,12 @@ def test_bad_inputs_are_refused_or_give_no_contact():
         detect("DIFF", pair, np.nan, 0.0, 0.0)
     with pytest.raises(ContactError, match=r"yaw = inf is not a finite number"):
         detect("DIFF", pair, 0.0, np.inf, 0.0)
+    # a wheelset turned around would put the left wheel over the right rail: refused, every method
+    for method in ("DIFF", "DIST", "GRID"):
+        with pytest.raises(ContactError, match=r"yaw = 3 rad is outside the contact search's range \|yaw\| <= 0.2 rad"):
+            detect(method, pair, 0.0, 3.0, 0.0)
+        with pytest.raises(ContactError, match=r"roll = -0.5 rad is outside"):
+            detect(method, pair, [0.0, 0.0], 0.0, [0.0, -0.5])
     with pytest.raises(OptionError, match=r"'middle' is not recognized in option 'side'"):
         detect("DIFF", pair, 0.0, 0.0, 0.0, side="middle")
     with pytest.raises(OptionError, match=r"'DIF' is not recognized in option 'method'. Possible values are \[.*'DIFF'.*\] \(did you mean 'DIFF'\?\)"):
