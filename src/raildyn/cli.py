@@ -163,6 +163,52 @@ def _contact_conicity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _nn_train(args: argparse.Namespace) -> int:
+    from .contact.nn import default_weights, save_model
+    from .contact.nn_training import train_model
+
+    pair = _pair(args)
+    out = Path(args.out) if args.out else default_weights(pair)
+    model, report = train_model(pair, _hidden_sizes(args.hidden), args.samples, args.seed,
+                                progress=lambda line: print(line, flush=True),
+                                data_progress=_progress("DIFF over the Table 3 grid"))
+    for k, row in report.items():
+        r = row["result"]
+        print(f"k={k}: sets {row['sizes']} of {row['available']}, {r.epochs} epochs in {r.seconds:.0f} s "
+              f"({r.stop_reason}), E_k(1 mm) = {100 * row['E_k']:.3f} %")
+    save_model(model, out)
+    print(f"weights written to {out}")
+    return 0
+
+
+def _hidden_sizes(text: str):
+    """--hidden: "N" for every network or "k:N,k:N" per number of points k."""
+    try:
+        if ":" not in text:
+            return int(text)
+        return {int(k): int(n) for k, n in (item.split(":") for item in text.split(","))}
+    except ValueError:
+        raise OptionError(f"--hidden: {text!r} is not N or k:N,k:N (e.g. 25 or 1:60,2:40)") from None
+
+
+def _nn_evaluate(args: argparse.Namespace) -> int:
+    from .contact.nn_training import evaluation_lines
+
+    for line in evaluation_lines(_pair(args), args.weights, args.samples, _progress("DIFF reference data")):
+        print(line, flush=True)
+    return 0
+
+
+def _nn_sweep(args: argparse.Namespace) -> int:
+    from .contact.nn_training import hidden_sweep
+
+    sizes = [int(v) for v in args.hidden.split(",")]
+    print(f"E_k on the test set (1 mm) against hidden neurons, k = {args.points}, {args.samples} training samples")
+    for size, error, seconds in hidden_sweep(_pair(args), args.points, sizes, args.samples, args.seed):
+        print(f"hidden {size:3d}: E_k = {100 * error:7.3f} %   ({seconds:.0f} s)", flush=True)
+    return 0
+
+
 def _run(args: argparse.Namespace) -> int:
     import dataclasses
 
@@ -295,6 +341,28 @@ def build_parser() -> argparse.ArgumentParser:
     pair_options(conicity, figure=True)
     conicity.add_argument("--method", default="DIFF", help="contact method (default DIFF)")
     conicity.set_defaults(handler=_contact_conicity)
+
+    nn = commands.add_parser("nn", help="the neural-network contact backend").add_subparsers(dest="action", required=True)
+    nn_train = nn.add_parser("train", help="train the NN networks on DIFF over the Table 3 grid (section 4)")
+    pair_options(nn_train)
+    nn_train.add_argument("--out", help="weights file (default: the shipped file of the laying angle)")
+    nn_train.add_argument("--hidden", default="1:90,2:50,3:40",
+                          help="hidden neurons: N for every network or k:N,... per network (default 1:90,2:50,3:40)")
+    nn_train.add_argument("--samples", type=int, default=30000, help="training configurations per network")
+    nn_train.add_argument("--seed", type=int, default=0, help="random seed of the sets and initial weights")
+    nn_train.set_defaults(handler=_nn_train)
+    nn_evaluate = nn.add_parser("evaluate", help="E_k, E_NN, Ec and e_DNN of NN weights (Tables 5, 7, 10)")
+    pair_options(nn_evaluate)
+    nn_evaluate.add_argument("--weights", help="weights file (default: the shipped file of the laying angle)")
+    nn_evaluate.add_argument("--samples", type=int, default=2000, help="Table 9 configurations for e_DNN")
+    nn_evaluate.set_defaults(handler=_nn_evaluate)
+    nn_sweep = nn.add_parser("sweep", help="test error against hidden neurons (Fig 19)")
+    pair_options(nn_sweep)
+    nn_sweep.add_argument("--points", type=int, default=1, help="network of k points (default 1)")
+    nn_sweep.add_argument("--hidden", default="5,10,15,20,25,30,35,40", help="hidden sizes, comma separated")
+    nn_sweep.add_argument("--samples", type=int, default=10000, help="training configurations")
+    nn_sweep.add_argument("--seed", type=int, default=0, help="random seed")
+    nn_sweep.set_defaults(handler=_nn_sweep)
 
     run = commands.add_parser("run", help="run a scenario and save results and figures into a new folder")
     run.add_argument("scenario", help="scenario YAML file")

@@ -120,8 +120,9 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
     return np.where(usable, estimate, secant)
 
 
-def difference_hessian(R: np.ndarray, gy, x, y, pair) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Second derivatives (D_xx, D_xy, D_yy) of D (eq 37) at points (x, y) for rotations R (k, 3, 3)."""
+def difference_derivatives(R: np.ndarray, gy, x, y, pair) -> tuple[np.ndarray, ...]:
+    """First and second derivatives (D_x, D_y, D_xx, D_xy, D_yy) of D (eqs 36-37) at points (x, y)
+    for rotations R (k, 3, 3): D = Gz + r3.p_w - b(Gy + r2.p_w) with p_w = (x, y, -Q) of eq (9)."""
     r, dr, ddr = pair.wheel_radius(y)
     Q = np.sqrt(r**2 - x**2)
     # derivatives of p_w = (x, y, -Q): first (1, 0, x/Q), (0, 1, -r r'/Q); second only in z
@@ -133,10 +134,12 @@ def difference_hessian(R: np.ndarray, gy, x, y, pair) -> tuple[np.ndarray, np.nd
     Y = gy + r2[:, 0] * x + r2[:, 1] * y + r2[:, 2] * (-Q)
     _, db, ddb = pair.rail_height(Y)
     r2x, r2y = r2[:, 0] + r2[:, 2] * zx, r2[:, 1] + r2[:, 2] * zy
-    D_xx = r3[:, 2] * zxx - ddb * r2x**2 - db * r2[:, 2] * zxx
+    D_x = r3[:, 0] + r3[:, 2] * zx - db * r2x                                   # eq (36)
+    D_y = r3[:, 1] + r3[:, 2] * zy - db * r2y
+    D_xx = r3[:, 2] * zxx - ddb * r2x**2 - db * r2[:, 2] * zxx                  # eq (37)
     D_xy = r3[:, 2] * zxy - ddb * r2x * r2y - db * r2[:, 2] * zxy
     D_yy = r3[:, 2] * zyy - ddb * r2y**2 - db * r2[:, 2] * zyy
-    return D_xx, D_xy, D_yy
+    return D_x, D_y, D_xx, D_xy, D_yy
 
 
 class ScalarEquationBackend(ContactBackend):
@@ -227,7 +230,7 @@ class Diff(ScalarEquationBackend):
         F, x, valid = reduced_equation(rot, gy, y, r, dr, np.where(rot.A1 >= 0.0, 1.0, -1.0), self.pair)
         keep = valid & (np.abs(F) <= _ROOT_TOLERANCE)
         index, x, y = index[keep], x[keep], y[keep]
-        D_xx, D_xy, D_yy = difference_hessian(R[index], config.lateral_displacement[index], x, y, self.pair)
+        _, _, D_xx, D_xy, D_yy = difference_derivatives(R[index], config.lateral_displacement[index], x, y, self.pair)
         minimum = (D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0)            # eq (38)
         return index[minimum], x[minimum], y[minimum]
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import ContactPoints, backend_for, rotation_matrix
+from .base import ContactBackend, ContactPoints, backend_for, rotation_matrix
 from .pair import WheelRailPair
 
 #: the paper's Table 10 (errors against DIFF at 2 mm, %) and Table 11 (time per configuration, s)
@@ -135,11 +135,12 @@ def touching_height(points: ContactPoints, yaw, roll) -> np.ndarray:
 
 def compare_methods(pair: WheelRailPair, methods, n: int, tolerance: float = 2e-3, seed: int = 0,
                     reference: str = "DIFF", max_indentation: float = 0.3e-3) -> tuple[float, list[MethodComparison]]:
-    """Run ``reference`` and each of ``methods`` on n Table 9 configurations of the left wheel and
-    compare them (Table 10) and time them (Table 11), by the protocol of section 5.2: Gz is set
-    per configuration so that the deepest point is indented by a random depth up to
-    ``max_indentation`` (the paper: p_n <= 0.33 mm, Hertz at 1e5 N) and the overlapping points of
-    the methods are compared. Returns (reference time per configuration [s], comparisons)."""
+    """Run ``reference`` and each of ``methods`` (names, or backend instances with their options) on
+    n Table 9 configurations of the left wheel and compare them (Table 10) and time them (Table
+    11), by the protocol of section 5.2: Gz is set per configuration so that the deepest point is
+    indented by a random depth up to ``max_indentation`` (the paper: p_n <= 0.33 mm, Hertz at
+    1e5 N) and the overlapping points of the methods are compared. Returns (reference time per
+    configuration [s], comparisons)."""
     gy, yaw, roll = table_9_sample(n, seed)
     depth = np.random.default_rng(seed + 1).uniform(0.0, max_indentation, n)
     gz = touching_height(backend_for(reference, pair).find(gy, yaw, roll), yaw, roll) - depth
@@ -148,11 +149,11 @@ def compare_methods(pair: WheelRailPair, methods, n: int, tolerance: float = 2e-
     ref_time = (time.perf_counter() - start) / n
     results = []
     for method in methods:
-        backend = backend_for(method, pair)
+        backend = method if isinstance(method, ContactBackend) else backend_for(method, pair)
         start = time.perf_counter()
         tested = backend.find(gy, yaw, roll, gz)
         elapsed = (time.perf_counter() - start) / n
-        results.append(MethodComparison(method.upper(), global_error(ref, tested, tolerance),
+        results.append(MethodComparison(backend.name, global_error(ref, tested, tolerance),
                                         partial_errors(ref, tested, tolerance), elapsed,
                                         _max_matched_distance(ref, tested, tolerance)))
     return ref_time, results

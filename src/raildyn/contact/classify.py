@@ -1,0 +1,294 @@
+"""Classification of configurations by their number of contact points k (paper section 4.1.1).
+
+Both classifiers take the left wheel's (alpha, beta, gy) [rad, rad, m] with alpha >= 0 inside the
+Table 3 ranges (the NN backend maps other configurations there by symmetry, and sends those
+outside the ranges to DIFF) and return k (int array).
+
+- :class:`LineClassifier` — the paper's: the dependence on alpha is weak, so the regions with
+  1, 2, ... minima are taken in the (beta, gy) plane alone and bounded by straight lines.
+- :class:`TransitionClassifier` — ours: where the DIFF count changes along each gy line of the
+  Table 3 grid, located by bisection to 0.03 um, interpolated bilinearly in (alpha, beta) between
+  the lines. It is built from the data without fitting, follows the alpha dependence and the
+  curved boundaries the lines cannot, and is exact on the lines. The nearest node of the grid
+  of counts was tried first: its off-grid Ec (0.81 % at 1/40, 0.64 % at 1/20) is set by the
+  half cells a boundary crosses; the transitions bring it to 0.17 % and 0.20 % (`raildyn nn
+  evaluate` prints the current values). It costs a few gathers per configuration and about
+  80,000 floats of storage.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: the classifier option values of the NN backend
+CLASSIFIERS = ("transitions", "lines")
+_RESTARTS = 6  # Nelder-Mead restarts of the line fit
+
+
+class LineClassifier:
+    """The paper's classification: bands of the (beta, gy) plane between two straight lines,
+    gy_low(beta) = a_low + b_low beta <= gy <= gy_high(beta) = a_high + b_high beta, each holding
+    the configurations with at least k >= 2 minima; everywhere else k = 1. The regions are nested
+    (Figs 15-18: 3 minima inside the band of 2), so the bands of higher k are applied last and win.
+
+    :meth:`fit` finds the lines from the DIFF counts of a grid: (1) the count of each (beta, gy)
+    node is the most frequent one over alpha (the weak alpha dependence is dropped, as in the
+    paper); (2) for each k >= 2, each beta row of that map is split into runs of consecutive gy
+    nodes with count >= k; (3) the rows with the most common number of runs define the bands (the
+    j-th run of a row belongs to band j); (4) each band's lower and upper edges (half a gy step
+    outside its first and last node) are fitted by least squares with straight lines in beta.
+    """
+
+    def __init__(self, band_counts, low_lines, high_lines):
+        self.band_counts = np.asarray(band_counts, dtype=int).reshape(-1)
+        self.low_lines = np.asarray(low_lines, dtype=float).reshape(-1, 2)    # (a, b) per band [m, m/rad]
+        self.high_lines = np.asarray(high_lines, dtype=float).reshape(-1, 2)
+
+    @classmethod
+    def fit(cls, counts: np.ndarray, axes) -> "LineClassifier":
+        """Fit the bands to counts (flattened in the C order of the grid of ``axes`` = (alpha,
+        beta, gy) axes), following steps (1)-(4) of the class docstring."""
+        alpha, beta, gy = axes
+        grid = np.asarray(counts).reshape(alpha.size, beta.size, gy.size)
+        values = np.arange(int(grid.max()) + 1)
+        votes = np.stack([(grid == v).sum(axis=0) for v in values])
+        majority = values[np.argmax(votes, axis=0)]                       # (n_beta, n_gy), step (1)
+        half = 0.5 * (gy[1] - gy[0])
+        band_counts, low_lines, high_lines = [], [], []
+        for k in values[values >= 2]:
+            rows = []
+            for i in range(beta.size):                                        # step (2)
+                inside = np.concatenate([[0], (majority[i] >= k).astype(int), [0]])
+                change = np.diff(inside)
+                rows.append((np.nonzero(change == 1)[0], np.nonzero(change == -1)[0] - 1))
+            runs = np.array([starts.size for starts, _ in rows])
+            if not np.any(runs):
+                continue
+            modal = np.bincount(runs[runs > 0]).argmax()                      # step (3)
+            chosen = np.nonzero(runs == modal)[0]
+            for j in range(modal):                                             # step (4)
+                b = beta[chosen]
+                lower = np.array([gy[rows[i][0][j]] - half for i in chosen])
+                upper = np.array([gy[rows[i][1][j]] + half for i in chosen])
+                band_counts.append(int(k))
+                low_lines.append(np.polyfit(b, lower, 1)[::-1])
+                high_lines.append(np.polyfit(b, upper, 1)[::-1])
+        fitted = cls(band_counts, np.reshape(low_lines, (-1, 2)), np.reshape(high_lines, (-1, 2)))
+        return fitted.refined(votes, beta, gy)
+
+    def refined(self, votes: np.ndarray, beta: np.ndarray, gy: np.ndarray) -> "LineClassifier":
+        """Step (5): all lines moved together by Nelder-Mead to minimise Ec (eq 56) over the grid,
+        from ``votes`` (n_values, n_beta, n_gy), the number of alpha nodes with each count."""
+        from scipy.optimize import minimize
+
+        B, G = np.meshgrid(beta, gy, indexing="ij")
+        values = np.arange(votes.shape[0])[:, None, None]
+        total = float((votes * values).sum())
+        # lines in scaled units (gy / gy step, beta / beta range) so the simplex steps are balanced
+        scale = np.array([gy[1] - gy[0], (gy[1] - gy[0]) / (beta[-1] - beta[0])])
+        start = np.concatenate([self.low_lines, self.high_lines]) / scale
+
+        def unpack(p):
+            lines = p.reshape(-1, 2) * scale
+            return LineClassifier(self.band_counts, lines[:len(self.band_counts)], lines[len(self.band_counts):])
+
+        def error(p):
+            k = unpack(p).predict(None, B, G).reshape(B.shape)
+            return float((votes * np.abs(k - values)).sum()) / total
+
+        if start.size == 0:
+            return self
+        p, value = start.ravel(), error(start.ravel())
+        for _ in range(_RESTARTS):  # Ec is piecewise constant: restart from each end point
+            best = minimize(error, p, method="Nelder-Mead", options={"maxfev": 400 * p.size, "xatol": 1e-3, "fatol": 0.0})
+            if best.fun >= value:
+                break
+            p, value = best.x, best.fun
+        return unpack(p)
+
+    def predict(self, yaw, roll, gy) -> np.ndarray:
+        """k at configurations (alpha is not used)."""
+        roll, gy = np.broadcast_arrays(np.ravel(roll), np.ravel(gy))
+        k = np.ones(roll.shape, dtype=int)
+        for count, (a_low, b_low), (a_high, b_high) in sorted(
+                zip(self.band_counts, self.low_lines, self.high_lines), key=lambda band: band[0]):
+            k[(gy >= a_low + b_low * roll) & (gy <= a_high + b_high * roll)] = count
+        return k
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {"band_counts": self.band_counts, "low_lines": self.low_lines, "high_lines": self.high_lines}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict) -> "LineClassifier":
+        return cls(arrays["band_counts"], arrays["low_lines"], arrays["high_lines"])
+
+
+class LineClassifier:
+    """The paper's classification: bands of the (beta, gy) plane between two straight lines,
+    gy_low(beta) = a_low + b_low beta <= gy <= gy_high(beta) = a_high + b_high beta, each holding
+    the configurations with at least k >= 2 minima; everywhere else k = 1. The regions are nested
+    (Figs 15-18: 3 minima inside the band of 2), so the bands of higher k are applied last and win.
+
+    :meth:`fit` finds the lines from the DIFF counts of a grid: (1) the count of each (beta, gy)
+    node is the most frequent one over alpha (the weak alpha dependence is dropped, as in the
+    paper); (2) for each k >= 2, each beta row of that map is split into runs of consecutive gy
+    nodes with count >= k; (3) the rows with the most common number of runs define the bands (the
+    j-th run of a row belongs to band j); (4) each band's lower and upper edges (half a gy step
+    outside its first and last node) are fitted by least squares with straight lines in beta.
+    """
+
+    def __init__(self, band_counts, low_lines, high_lines):
+        self.band_counts = np.asarray(band_counts, dtype=int).reshape(-1)
+        self.low_lines = np.asarray(low_lines, dtype=float).reshape(-1, 2)    # (a, b) per band [m, m/rad]
+        self.high_lines = np.asarray(high_lines, dtype=float).reshape(-1, 2)
+
+    @classmethod
+    def fit(cls, counts: np.ndarray, axes) -> "LineClassifier":
+        """Fit the bands to counts (flattened in the C order of the grid of ``axes`` = (alpha,
+        beta, gy) axes), following steps (1)-(4) of the class docstring."""
+        alpha, beta, gy = axes
+        grid = np.asarray(counts).reshape(alpha.size, beta.size, gy.size)
+        values = np.arange(int(grid.max()) + 1)
+        votes = np.stack([(grid == v).sum(axis=0) for v in values])
+        majority = values[np.argmax(votes, axis=0)]                       # (n_beta, n_gy), step (1)
+        half = 0.5 * (gy[1] - gy[0])
+        band_counts, low_lines, high_lines = [], [], []
+        for k in values[values >= 2]:
+            rows = []
+            for i in range(beta.size):                                        # step (2)
+                inside = np.concatenate([[0], (majority[i] >= k).astype(int), [0]])
+                change = np.diff(inside)
+                rows.append((np.nonzero(change == 1)[0], np.nonzero(change == -1)[0] - 1))
+            runs = np.array([starts.size for starts, _ in rows])
+            if not np.any(runs):
+                continue
+            modal = np.bincount(runs[runs > 0]).argmax()                      # step (3)
+            chosen = np.nonzero(runs == modal)[0]
+            for j in range(modal):                                             # step (4)
+                b = beta[chosen]
+                lower = np.array([gy[rows[i][0][j]] - half for i in chosen])
+                upper = np.array([gy[rows[i][1][j]] + half for i in chosen])
+                band_counts.append(int(k))
+                low_lines.append(np.polyfit(b, lower, 1)[::-1])
+                high_lines.append(np.polyfit(b, upper, 1)[::-1])
+        fitted = cls(band_counts, np.reshape(low_lines, (-1, 2)), np.reshape(high_lines, (-1, 2)))
+        return fitted.refined(votes, beta, gy)
+
+    def refined(self, votes: np.ndarray, beta: np.ndarray, gy: np.ndarray) -> "LineClassifier":
+        """Step (5): all lines moved together by Nelder-Mead to minimise Ec (eq 56) over the grid,
+        from ``votes`` (n_values, n_beta, n_gy), the number of alpha nodes with each count."""
+        from scipy.optimize import minimize
+
+        B, G = np.meshgrid(beta, gy, indexing="ij")
+        values = np.arange(votes.shape[0])[:, None, None]
+        total = float((votes * values).sum())
+        # lines in scaled units (gy / gy step, beta / beta range) so the simplex steps are balanced
+        scale = np.array([gy[1] - gy[0], (gy[1] - gy[0]) / (beta[-1] - beta[0])])
+        start = np.concatenate([self.low_lines, self.high_lines]) / scale
+
+        def unpack(p):
+            lines = p.reshape(-1, 2) * scale
+            return LineClassifier(self.band_counts, lines[:len(self.band_counts)], lines[len(self.band_counts):])
+
+        def error(p):
+            k = unpack(p).predict(None, B, G).reshape(B.shape)
+            return float((votes * np.abs(k - values)).sum()) / total
+
+        if start.size == 0:
+            return self
+        p, value = start.ravel(), error(start.ravel())
+        for _ in range(_RESTARTS):  # Ec is piecewise constant: restart from each end point
+            best = minimize(error, p, method="Nelder-Mead", options={"maxfev": 400 * p.size, "xatol": 1e-3, "fatol": 0.0})
+            if best.fun >= value:
+                break
+            p, value = best.x, best.fun
+        return unpack(p)
+
+    def predict(self, yaw, roll, gy) -> np.ndarray:
+        """k at configurations (alpha is not used)."""
+        roll, gy = np.broadcast_arrays(np.ravel(roll), np.ravel(gy))
+        k = np.ones(roll.shape, dtype=int)
+        for count, (a_low, b_low), (a_high, b_high) in sorted(
+                zip(self.band_counts, self.low_lines, self.high_lines), key=lambda band: band[0]):
+            k[(gy >= a_low + b_low * roll) & (gy <= a_high + b_high * roll)] = count
+        return k
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {"band_counts": self.band_counts, "low_lines": self.low_lines, "high_lines": self.high_lines}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict) -> "LineClassifier":
+        return cls(arrays["band_counts"], arrays["low_lines"], arrays["high_lines"])
+
+
+class TableClassifier:
+    """k of the nearest node of a regular grid of counts ``counts`` (n_alpha, n_beta, n_gy)
+    spanning [low, high] (3,) in (alpha, beta, gy)."""
+
+    def __init__(self, counts: np.ndarray, low: np.ndarray, high: np.ndarray):
+        self.counts = np.asarray(counts, dtype=np.uint8)
+        self.low, self.high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+
+    def predict(self, yaw, roll, gy) -> np.ndarray:
+        """k at configurations inside the grid's span (rounding at its faces stays on the grid)."""
+        phi = np.stack([np.ravel(yaw), np.ravel(roll), np.ravel(gy)], axis=-1)
+        last = np.array(self.counts.shape) - 1
+        node = np.rint((phi - self.low) / (self.high - self.low) * last).astype(int)
+        node = np.minimum(np.maximum(node, 0), last)
+        return self.counts[node[:, 0], node[:, 1], node[:, 2]].astype(int)
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {"counts": self.counts, "low": self.low, "high": self.high}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict) -> "TableClassifier":
+        return cls(arrays["counts"], arrays["low"], arrays["high"])
+
+
+class TransitionClassifier:
+    """k from where the count changes along the gy lines of the Table 3 grid
+    (:func:`~raildyn.contact.training_data.table_3_transitions`), interpolated between lines.
+
+    For a configuration, the four gy lines around its (alpha, beta) are taken; if they have the
+    same sequence of counts, the positions of their transitions are interpolated bilinearly in
+    (alpha, beta) and k is the count of the run of the interpolated line that holds gy; otherwise
+    (a band starts, ends or is thinner than the grid there) the nearest line is used as it is.
+    ``positions`` (n_alpha, n_beta, T) [m], ``values`` (n_alpha, n_beta, T + 1); ``low``,
+    ``high`` the (alpha, beta) ends of the grid [rad].
+    """
+
+    def __init__(self, positions: np.ndarray, values: np.ndarray, low, high):
+        self.positions = np.asarray(positions, dtype=float)
+        self.values = np.asarray(values, dtype=np.uint8)
+        self.low, self.high = np.asarray(low, dtype=float)[:2], np.asarray(high, dtype=float)[:2]
+
+    def predict(self, yaw, roll, gy) -> np.ndarray:
+        """k at configurations inside the grid's (alpha, beta) span."""
+        yaw, roll, gy = (np.ravel(a) for a in np.broadcast_arrays(yaw, roll, gy))
+        shape = np.array(self.positions.shape[:2])
+        cell = (np.stack([yaw, roll], axis=-1) - self.low) / (self.high - self.low) * (shape - 1)
+        corner = np.minimum(np.maximum(np.floor(cell).astype(int), 0), shape - 2)
+        t = cell - corner                                                      # (N, 2) in [0, 1]
+        offsets = np.array([[0, 0], [1, 0], [0, 1], [1, 1]])
+        nodes = corner[:, None, :] + offsets                                   # (N, 4, 2)
+        weights = np.prod(np.where(offsets == 1, t[:, None, :], 1.0 - t[:, None, :]), axis=-1)
+        positions = self.positions[nodes[..., 0], nodes[..., 1]]               # (N, 4, T)
+        values = self.values[nodes[..., 0], nodes[..., 1]]                     # (N, 4, T + 1)
+        alike = np.all(values == values[:, :1], axis=(1, 2))
+        finite = np.isfinite(positions)
+        alike &= np.all(finite == finite[:, :1], axis=(1, 2))
+        nearest = np.argmax(weights, axis=1)
+        rows = np.arange(yaw.size)
+        line = positions[rows, nearest]                                        # (N, T)
+        blended = np.einsum("nc,nct->nt", weights, np.where(finite, positions, 0.0))
+        line = np.where(alike[:, None] & finite[rows, nearest], blended, line)
+        run = np.sum(gy[:, None] > line, axis=1)
+        return values[rows, nearest, run].astype(int)
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        return {"positions": self.positions.astype(np.float32), "values": self.values, "low": self.low,
+                "high": self.high}
+
+    @classmethod
+    def from_arrays(cls, arrays: dict) -> "TransitionClassifier":
+        return cls(arrays["positions"], arrays["values"], arrays["low"], arrays["high"])

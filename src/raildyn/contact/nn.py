@@ -1,0 +1,276 @@
+"""The NN backend (paper section 4): contact points from feed-forward neural networks.
+
+Online, for each configuration of the left wheel with alpha >= 0 (other sides and signs by the
+symmetries of :mod:`~raildyn.contact.training_data`):
+
+1. a classifier (:mod:`~raildyn.contact.classify`) gives the number k of minima of D (eq 34);
+2. the k-network (:mod:`~raildyn.contact.network`, inputs phi = (alpha, beta, gy) of eq (55)
+   scaled to [-1, 1]) gives the k minima as wheel-frame points (x_w, y_w);
+3. (beyond the paper; option ``newton_steps``, default 5) each predicted point is polished by
+   Newton steps on grad D = 0 (eq 36) with the exact gradient and Hessian of D (eq 37), retried
+   from y_w +- 2.5 mm where that fails, and kept only if it ends at a better point where the
+   Hessian is positive definite (eq 38), within 6 mm of the network's point, not on the minimum
+   another point of its configuration went to (:meth:`NeuralNetwork.polish`); otherwise the
+   network's point stays the answer;
+4. :func:`~raildyn.contact.base.points_from_minima` computes the rail points, penetrations (eqs
+   50-54), contact angles and curvatures from the profiles at those points, as for DIFF.
+
+Why the polish: a network point a distance delta off the true minimum has D higher by about
+delta^T H delta / 2, so its computed penetration is too small by that much, and the Table 10
+protocol (pressed in by 0-0.3 mm) loses the shallow contacts; and where the single contact point
+jumps between two branches of the flange (y_w 711.5 -> 717 mm at 1/40, across a band of two
+minima thinner than the grid), a tanh network can only blend the two and puts its point between
+them. At 1/40 the polish takes e_DNN (2 mm) from 2.0 % to 0.8 % (`raildyn nn evaluate` prints both).
+The classifier and the networks still decide how many points there are and near which minimum
+each lies; the polish does no global search.
+
+Never extrapolated: configurations outside the trained input ranges, and configurations the
+classifier gives a k without a network (k = 3 at 1/40, k = 4 at 1/20, as in the paper), are
+computed by DIFF and their points marked ``fallback=True``.
+
+Weights files (``.npz``, written by :func:`save_model`, shipped as ``raildyn/data/nn_1-40.npz`` and
+``nn_1-20.npz``) hold the networks, both classifiers, the input ranges and the fingerprint of the
+placed geometry they were trained on (:func:`~raildyn.contact.cache.pair_fingerprint`); loading
+them for another geometry is an error.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import OptionError
+from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register
+from .cache import pair_fingerprint
+from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
+from .diff import difference_derivatives
+from .network import Layout, evaluate_fast
+from .pair import WheelRailPair
+
+#: bump when the layout of weights files changes
+WEIGHTS_FORMAT = 1
+_DATA = Path(__file__).resolve().parent.parent / "data"
+#: shipped weights per laying angle
+SHIPPED_WEIGHTS = {1 / 40: _DATA / "nn_1-40.npz", 1 / 20: _DATA / "nn_1-20.npz"}
+_RANGE_TOLERANCE = 1e-12
+_MAX_NEWTON_STEP = 6e-3      # [m] longest polishing step and move from the network's point
+_RESTART_OFFSET = 2.5e-3     # [m] in y_w, the second and third starts of a failed polish
+
+
+@dataclass
+class PointNetwork:
+    """The k-network: k minima (x_w, y_w) [m] from the scaled inputs; outputs scaled to [-1, 1]
+    between ``output_low`` and ``output_high`` (order x_1, y_1, ..., x_k, y_k)."""
+
+    points: int
+    layout: Layout
+    weights: np.ndarray
+    output_low: np.ndarray
+    output_high: np.ndarray
+
+    def predict(self, scaled_inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """x_w and y_w [m], each (N, k), ordered by y_w as trained."""
+        out = evaluate_fast(self.layout, self.weights, scaled_inputs)
+        out = self.output_low + 0.5 * (out + 1.0) * (self.output_high - self.output_low)
+        return out[:, 0::2], out[:, 1::2]
+
+
+@dataclass
+class NetworkModel:
+    """Everything the NN backend needs: input ranges (alpha, beta, gy) [rad, rad, m], the
+    k-networks, the two classifiers and the geometry fingerprint."""
+
+    fingerprint: str
+    laying_angle: float
+    input_low: np.ndarray
+    input_high: np.ndarray
+    networks: dict[int, PointNetwork]
+    transitions: TransitionClassifier
+    lines: LineClassifier
+    info: dict = field(default_factory=dict)
+
+    def scale(self, yaw, roll, gy) -> np.ndarray:
+        """Inputs phi (eq 55) scaled to [-1, 1] over the trained ranges, shape (N, 3)."""
+        phi = np.stack([yaw, roll, gy], axis=-1)
+        return 2.0 * (phi - self.input_low) / (self.input_high - self.input_low) - 1.0
+
+    def inside(self, yaw, roll, gy) -> np.ndarray:
+        """Configurations inside the trained ranges."""
+        phi = np.stack([yaw, roll, gy], axis=-1)
+        span = _RANGE_TOLERANCE * (self.input_high - self.input_low)
+        return np.all((phi >= self.input_low - span) & (phi <= self.input_high + span), axis=-1)
+
+
+def save_model(model: NetworkModel, path) -> None:
+    """Write a weights file (compressed npz)."""
+    arrays = {"format": WEIGHTS_FORMAT, "fingerprint": model.fingerprint, "laying_angle": model.laying_angle,
+              "input_low": model.input_low, "input_high": model.input_high,
+              "network_points": np.array(sorted(model.networks)), "info": json.dumps(model.info)}
+    for k, net in model.networks.items():
+        arrays[f"k{k}_layout"] = np.array([net.layout.inputs, net.layout.hidden, net.layout.outputs])
+        arrays[f"k{k}_weights"] = net.weights
+        arrays[f"k{k}_output_low"] = net.output_low
+        arrays[f"k{k}_output_high"] = net.output_high
+    arrays.update({f"transitions_{name}": value for name, value in model.transitions.to_arrays().items()})
+    arrays.update({f"lines_{name}": value for name, value in model.lines.to_arrays().items()})
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "wb") as handle:
+        np.savez_compressed(handle, **arrays)
+
+
+def load_model(path, pair: WheelRailPair) -> NetworkModel:
+    """Read a weights file and check it was trained for ``pair``'s geometry (OptionError if not)."""
+    path = Path(path)
+    if not path.is_file():
+        raise OptionError(f"NN: weights file {str(path)!r} does not exist; train one with `raildyn nn train`")
+    with np.load(path) as data:
+        arrays = {k: data[k] for k in data.files}
+    if int(arrays.get("format", -1)) != WEIGHTS_FORMAT:
+        raise OptionError(f"NN: weights file {str(path)!r} has format {arrays.get('format')}, expected {WEIGHTS_FORMAT}")
+    fingerprint = str(arrays["fingerprint"])
+    if fingerprint != pair_fingerprint(pair):
+        raise OptionError(
+            f"NN: weights file {str(path)!r} was trained for another wheel-rail geometry (laying angle "
+            f"{float(arrays['laying_angle']):g}, fingerprint {fingerprint[:12]}...) than {pair!r} (fingerprint "
+            f"{pair_fingerprint(pair)[:12]}...); train weights for this pair with `raildyn nn train`")
+    networks = {}
+    for k in arrays["network_points"].tolist():
+        layout = Layout(*map(int, arrays[f"k{k}_layout"]))
+        networks[k] = PointNetwork(k, layout, arrays[f"k{k}_weights"], arrays[f"k{k}_output_low"],
+                                   arrays[f"k{k}_output_high"])
+    transitions = TransitionClassifier.from_arrays(_prefixed(arrays, "transitions_"))
+    lines = LineClassifier.from_arrays(_prefixed(arrays, "lines_"))
+    return NetworkModel(fingerprint, float(arrays["laying_angle"]), arrays["input_low"], arrays["input_high"],
+                        networks, transitions, lines, json.loads(str(arrays["info"])))
+
+
+def _prefixed(arrays: dict, prefix: str) -> dict:
+    return {name[len(prefix):]: value for name, value in arrays.items() if name.startswith(prefix)}
+
+
+def default_weights(pair: WheelRailPair) -> Path:
+    """The shipped weights file for the pair's laying angle (OptionError if there is none)."""
+    for angle, path in SHIPPED_WEIGHTS.items():
+        if abs(pair.laying_angle - angle) < 1e-12:
+            return path
+    raise OptionError(f"NN: no shipped weights for laying angle {pair.laying_angle:g} (shipped: 1/40, 1/20); "
+                      f"train weights with `raildyn nn train` and pass them as option 'weights'")
+
+
+@register
+class NeuralNetwork(ContactBackend):
+    """NN: classification, then one feed-forward network per number of points (paper section 4).
+
+    Options: ``weights`` — path of a weights file (default: the shipped file for the pair's laying
+    angle); ``classifier`` — "transitions" (where the DIFF count changes along the gy lines of the
+    Table 3 grid, interpolated; default) or "lines" (the paper's straight-line regions in (beta,
+    gy), section 4.1.1); ``newton_steps`` — polishing Newton steps on eq (36) per point (0: the
+    networks' points as they are, as in the paper).
+    """
+
+    name = "NN"
+    options = {"weights": None, "classifier": "transitions", "newton_steps": 5}
+
+    def __init__(self, pair, **options):
+        super().__init__(pair, **options)
+        if self.settings["classifier"] not in CLASSIFIERS:
+            raise OptionError(f"{self.settings['classifier']!r} is not recognized in option 'classifier'. "
+                              f"Possible values are {list(CLASSIFIERS)}")
+        steps = self.settings["newton_steps"]
+        if not (isinstance(steps, (int, np.integer)) and not isinstance(steps, bool) and 0 <= steps <= 10):
+            raise OptionError(f"NN: newton_steps={steps!r} is not allowed; expected an integer from 0 to 10")
+        weights = self.settings["weights"]
+        self.model = load_model(default_weights(pair) if weights is None else weights, pair)
+        self.classifier = self.model.transitions if self.settings["classifier"] == "transitions" else self.model.lines
+
+    def left_inputs(self, config: Configuration):
+        """The configurations as left-wheel ones with alpha >= 0 (symmetries of training_data):
+        (alpha, beta, gy) and the signs (sx, sy) that map the predicted minima back, x_w = sx x,
+        y_w = sy y."""
+        side = config.side
+        yaw = side * config.yaw
+        sx = np.where(yaw < 0.0, -1.0, 1.0)
+        return np.abs(yaw), side * config.roll, side * config.lateral_displacement, sx, side
+
+    def _find_impl(self, config: Configuration) -> ContactPoints:
+        yaw, roll, gy, sx, sy = self.left_inputs(config)
+        inside = self.model.inside(yaw, roll, gy)
+        counts = np.zeros(config.size, dtype=int)
+        counts[inside] = self.classifier.predict(yaw[inside], roll[inside], gy[inside])
+        index, x, y = [], [], []
+        scaled = self.model.scale(yaw, roll, gy)
+        for k, network in self.model.networks.items():
+            which = np.nonzero(inside & (counts == k))[0]
+            if which.size:
+                xk, yk = network.predict(scaled[which])
+                index.append(np.repeat(which, k))
+                x.append((sx[which, None] * xk).ravel())
+                y.append((sy * yk).ravel())
+        fallback = np.nonzero(~inside | ~np.isin(counts, list(self.model.networks)))[0]
+        index, x, y = (np.concatenate(a) if a else np.zeros(0, dtype=t) for a, t in ((index, int), (x, float), (y, float)))
+        R = config.rotation()
+        if self.settings["newton_steps"]:
+            x, y = self.polish(config, R, index, x, y)
+        points = points_from_minima(self.pair, config, index, x, y, R)
+        if fallback.size == 0:
+            return points
+        gz = None if config.vertical_position is None else config.vertical_position[fallback]
+        side = "left" if config.side > 0 else "right"
+        exact = backend_for("DIFF", self.pair).find(config.lateral_displacement[fallback], config.yaw[fallback],
+                                                    config.roll[fallback], gz, side)
+        exact.config = fallback[exact.config]
+        exact.n_configurations = config.size
+        exact.fallback[:] = True
+        return ContactPoints.concatenate([points, exact], config.size)
+
+    def polish(self, config: Configuration, R: np.ndarray, index, x, y):
+        """Newton steps on (D_x, D_y) = 0 (eq 36) from the network's wheel points (x, y) [m] of
+        configurations ``index``. Where they do not reach a better point, they are retried from
+        the network point moved by +-_RESTART_OFFSET in y_w (a point the network put between two
+        branches of a discontinuity). A polished point replaces the network's only if the
+        Hessian is positive definite there (eq 38), its gradient is smaller than at the network's
+        point, it is within _MAX_NEWTON_STEP of it and no other point of its configuration went
+        to the same minimum; of the starts, the one ending with the smallest gradient wins."""
+        best_x, best_y = x.copy(), y.copy()
+        start = best = None
+        for offset in (0.0, -_RESTART_OFFSET, _RESTART_OFFSET):
+            retry = np.arange(index.size) if start is None else np.nonzero((best >= start) & np.isfinite(start))[0]
+            if retry.size == 0:
+                break
+            x1, y1 = x[retry], y[retry] + offset
+            for step in range(self.settings["newton_steps"] + 1):
+                x1, y1, minimum, gradient = self.newton_step(config, R, index[retry], x1, y1,
+                                                             final=step == self.settings["newton_steps"])
+                if start is None:
+                    start, best = gradient, gradient.copy()          # at the network's own points
+            better = minimum & (gradient < best[retry]) & (np.hypot(x1 - x[retry], y1 - y[retry]) < _MAX_NEWTON_STEP)
+            chosen = retry[better]
+            best_x[chosen], best_y[chosen], best[chosen] = x1[better], y1[better], gradient[better]
+        order = np.lexsort((best_y, index))
+        twin = np.zeros(index.size, dtype=bool)
+        same = ((np.diff(index[order]) == 0) & (np.abs(np.diff(best_y[order])) < 1e-7)
+                & (np.abs(np.diff(best_x[order])) < 1e-7))
+        twin[order[1:]] |= same
+        twin[order[:-1]] |= same
+        return np.where(twin, x, best_x), np.where(twin, y, best_y)
+
+    def newton_step(self, config: Configuration, R: np.ndarray, index, x, y, final: bool = False):
+        """One Newton step on (D_x, D_y) = 0 (eq 36) from wheel points (x, y) [m] of configurations
+        ``index``, taken where the Hessian is positive definite (eq 38) and the step is shorter
+        than _MAX_NEWTON_STEP (none if ``final``). Returns the new points, and at the old ones
+        whether the Hessian is positive definite and |grad D|."""
+        D_x, D_y, D_xx, D_xy, D_yy = difference_derivatives(R[index], config.lateral_displacement[index], x, y, self.pair)
+        det = D_xx * D_yy - D_xy**2
+        minimum = (D_xx > 0) & (det > 0)
+        gradient = np.hypot(D_x, D_y)
+        gradient = np.where(np.isfinite(gradient), gradient, np.inf)
+        if final:
+            return x, y, minimum, gradient
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dx = -(D_yy * D_x - D_xy * D_y) / det
+            dy = -(D_xx * D_y - D_xy * D_x) / det
+        take = minimum & (np.hypot(dx, dy) < _MAX_NEWTON_STEP)
+        return np.where(take, x + dx, x), np.where(take, y + dy, y), minimum, gradient
