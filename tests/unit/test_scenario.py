@@ -117,7 +117,7 @@ def test_files_and_wheel_profiles_are_relative_to_the_scenario_file(tmp_path):
          r"scenario\.yaml: sped: unknown key; allowed keys: .*speed.* \(did you mean 'speed'\?\)"),
         ({"contact": "{method: DIF}"},
          r"scenario\.yaml: contact\.method: 'DIF' is not one of the allowed values "
-         r"\['COMPASS', 'DIFF', 'DIST', 'GRID', 'SIMPLEX'\] \(did you mean 'DIFF'\?\)"),
+         r"\['COMPASS', 'DIFF', 'DIST', 'GRID', 'NN', 'SIMPLEX'\] \(did you mean 'DIFF'\?\)"),
         ({"contact": "{creep_model: polak}"},
          r"scenario\.yaml: contact\.creep_model: 'polak' is not one of the allowed values "
          r"\['fastsim', 'kalker-linear', 'polach', 'shen-hedrick-elkins'\] \(did you mean 'polach'\?\)"),
