@@ -13,6 +13,7 @@ import time
 
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
 from raildyn.contact import WheelRailPair, backend_for
+from raildyn.contact.nn import NeuralNetwork
 from raildyn.contact.metrics import table_9_sample
 
 
@@ -24,25 +25,26 @@ def main() -> None:
     pair = WheelRailPair(laying_angle=args.laying_angle)
     print(f"{pair!r}")
     nn, diff = backend_for("NN", pair), backend_for("DIFF", pair)
+    networks_only = NeuralNetwork(pair, newton_steps=0)
     gy, yaw, roll = table_9_sample(100_000, seed=1)
-    batched = best_time(lambda: nn.find(gy, yaw, roll), 3) / gy.size
-    print(f"NN batched over {gy.size} configurations: {batched * 1e6:8.3f} us/configuration")
+    for name, backend in (("NN", nn), ("NN, newton_steps=0", networks_only)):
+        batched = best_time(lambda: backend.find(gy, yaw, roll), 3) / gy.size
+        single = best_time(lambda: [backend.find(gy[i], yaw[i], roll[i]) for i in range(200)], 3) / 200
+        print(f"{name:>20}: batched over {gy.size} configurations {batched * 1e6:8.3f} us/configuration; "
+              f"one online call {single * 1e6:8.1f} us")
     n = 10_000
     diff_batched = best_time(lambda: diff.find(gy[:n], yaw[:n], roll[:n]), 1) / n
-    print(f"DIFF batched over {n} configurations: {diff_batched * 1e6:8.1f} us/configuration "
-          f"(NN {diff_batched / batched:.0f} x faster)")
-    single = best_time(lambda: [nn.find(gy[i], yaw[i], roll[i]) for i in range(200)], 5) / 200
-    print(f"NN one online call (find of one configuration): {single * 1e6:8.1f} us")
-    # the parts of a batched call
-    config_yaw, config_roll, config_gy = yaw, roll, gy
+    print(f"{'DIFF':>20}: batched over {n} configurations {diff_batched * 1e6:8.1f} us/configuration")
     model = nn.model
+    scaled = model.scale(yaw, roll, gy)
     parts = {
-        "classify (transitions)": lambda: model.transitions.predict(config_yaw, config_roll, config_gy),
-        "classify (lines)": lambda: model.lines.predict(config_yaw, config_roll, config_gy),
-        "network k=1": lambda: model.networks[1].predict(model.scale(config_yaw, config_roll, config_gy)),
+        "classify (transitions)": lambda: model.transitions.predict(yaw, roll, gy),
+        "classify (lines)": lambda: model.lines.predict(yaw, roll, gy),
+        f"network k=1 ({model.networks[1].layout.hidden} hidden)": lambda: model.networks[1].predict(scaled),
     }
+    print("parts of a batched call:")
     for name, call in parts.items():
-        print(f"  {name:<22} {best_time(call, 3) / gy.size * 1e6:8.3f} us/configuration")
+        print(f"  {name:<26} {best_time(call, 3) / gy.size * 1e6:8.3f} us/configuration")
     if args.train:
         from raildyn.contact.nn_training import train_model
 

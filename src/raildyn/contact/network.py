@@ -55,14 +55,20 @@ def evaluate(layout: Layout, w: np.ndarray, u: np.ndarray) -> np.ndarray:
     return np.tanh(u @ W1.T + b1) @ W2.T + b2
 
 
-def evaluate_fast(layout: Layout, w: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """:func:`evaluate` with the hidden layer in single precision (online use): numpy's float32
-    tanh is vectorised and about 20 times faster than its float64 one. The outputs differ from
-    :func:`evaluate` by about 1e-6 of their scaled range (microns on the contact points)."""
-    W1, b1, W2, b2 = (part.astype(np.float32) for part in layout.unpack(np.asarray(w, dtype=float)))
+def single_precision(layout: Layout, w: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(W1, b1, W2, b2) in float32 for :func:`evaluate_fast` (made once per network)."""
+    return tuple(part.astype(np.float32) for part in layout.unpack(np.asarray(w, dtype=float)))
+
+
+def evaluate_fast(parts: tuple[np.ndarray, ...], u: np.ndarray) -> np.ndarray:
+    """:func:`evaluate` with the parameters of :func:`single_precision` and the hidden layer in
+    single precision (online use): numpy's float32 tanh is vectorised and about 20 times faster
+    than its float64 one. The outputs differ from :func:`evaluate` by about 1e-5 of their scaled
+    range (microns on the contact points; the Newton polish of the NN backend removes them)."""
+    W1, b1, W2, b2 = parts
     u = np.asarray(u, dtype=np.float32)
     hidden = np.tile(b1, (u.shape[0], 1))
-    for j in range(layout.inputs):                      # a 3-wide product is faster as 3 rank-1 updates
+    for j in range(W1.shape[1]):                        # a 3-wide product is faster as 3 rank-1 updates
         hidden += u[:, j:j + 1] * W1[:, j]
     np.tanh(hidden, out=hidden)
     return (hidden @ W2.T).astype(float) + b2

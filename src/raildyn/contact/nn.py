@@ -24,9 +24,10 @@ them. At 1/40 the polish takes e_DNN (2 mm) from 2.0 % to 0.8 % (`raildyn nn eva
 The classifier and the networks still decide how many points there are and near which minimum
 each lies; the polish does no global search.
 
-Never extrapolated: configurations outside the trained input ranges, and configurations the
-classifier gives a k without a network (k = 3 at 1/40, k = 4 at 1/20, as in the paper), are
-computed by DIFF and their points marked ``fallback=True``.
+Never extrapolated: configurations outside the trained input ranges, configurations the
+classifier gives a k without a network (k = 3 at 1/40, k = 4 at 1/20, as in the paper), and
+the rare ones with a predicted point off the wheel profile or above no rail, are computed by DIFF
+and their points marked ``fallback=True``.
 
 Weights files (``.npz``, written by :func:`save_model`, shipped as ``raildyn/data/nn_1-40.npz`` and
 ``nn_1-20.npz``) hold the networks, both classifiers, the input ranges and the fingerprint of the
@@ -43,11 +44,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OptionError
-from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register
+from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register, vertical_gaps
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
 from .diff import difference_derivatives
-from .network import Layout, evaluate_fast
+from .network import Layout, evaluate_fast, single_precision
 from .pair import WheelRailPair
 
 #: bump when the layout of weights files changes
@@ -71,9 +72,12 @@ class PointNetwork:
     output_low: np.ndarray
     output_high: np.ndarray
 
+    def __post_init__(self):
+        self._single = single_precision(self.layout, self.weights)
+
     def predict(self, scaled_inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """x_w and y_w [m], each (N, k), ordered by y_w as trained."""
-        out = evaluate_fast(self.layout, self.weights, scaled_inputs)
+        out = evaluate_fast(self._single, scaled_inputs)
         out = self.output_low + 0.5 * (out + 1.0) * (self.output_high - self.output_low)
         return out[:, 0::2], out[:, 1::2]
 
@@ -209,12 +213,18 @@ class NeuralNetwork(ContactBackend):
                 index.append(np.repeat(which, k))
                 x.append((sx[which, None] * xk).ravel())
                 y.append((sy * yk).ravel())
-        fallback = np.nonzero(~inside | ~np.isin(counts, list(self.model.networks)))[0]
         index, x, y = (np.concatenate(a) if a else np.zeros(0, dtype=t) for a, t in ((index, int), (x, float), (y, float)))
         R = config.rotation()
         if self.settings["newton_steps"]:
             x, y = self.polish(config, R, index, x, y)
-        points = points_from_minima(self.pair, config, index, x, y, R)
+        # a point off the wheel or above no rail (a network output beyond the profiles) is no answer
+        with np.errstate(invalid="ignore"):
+            off = ~np.isfinite(vertical_gaps(self.pair, config, index, x, y, R)[2])
+        unusable = ~inside | ~np.isin(counts, list(self.model.networks))
+        unusable[index[off]] = True
+        fallback = np.nonzero(unusable)[0]
+        kept = ~unusable[index]
+        points = points_from_minima(self.pair, config, index[kept], x[kept], y[kept], R)
         if fallback.size == 0:
             return points
         gz = None if config.vertical_position is None else config.vertical_position[fallback]

@@ -179,3 +179,10 @@ def test_split_is_disjoint():
     sets = split(100, (50, 25, 25), np.random.default_rng(0))
     assert sum(s.size for s in sets) == 100 and np.unique(np.concatenate(sets)).size == 100
     assert [s.size for s in split(10, (50, 25, 25), np.random.default_rng(0))] == [5, 2, 2]
+
+
+def test_cli_refuses_bad_hidden_sizes(capsys):
+    from raildyn.cli import main
+
+    assert main(["nn", "train", "--laying-angle", "1/40", "--hidden", "1:x", "--out", "unused.npz"]) == 2
+    assert "--hidden: '1:x' is not N or k:N,k:N" in capsys.readouterr().err
