@@ -13,7 +13,7 @@ outside the ranges to DIFF) and return k (int array).
   of counts was tried first: its off-grid Ec (0.81 % at 1/40, 0.64 % at 1/20) is set by the
   half cells a boundary crosses; the transitions bring it to 0.17 % and 0.20 % (`raildyn nn
   evaluate` prints the current values). It costs a few gathers per configuration and about
-  80,000 floats of storage.
+  80,000 floats of storage (most of the 200-230 kB weights files).
 """
 
 from __future__ import annotations
@@ -36,7 +36,11 @@ class LineClassifier:
     paper); (2) for each k >= 2, each beta row of that map is split into runs of consecutive gy
     nodes with count >= k; (3) the rows with the most common number of runs define the bands (the
     j-th run of a row belongs to band j); (4) each band's lower and upper edges (half a gy step
-    outside its first and last node) are fitted by least squares with straight lines in beta.
+    outside its first and last node) are fitted by least squares with straight lines in beta;
+    (5) all lines are then moved together by Nelder-Mead (restarted) to minimise Ec (eq 56) over
+    the grid. With S1002/UIC60 this gives two bands of 2 at 1/40 and nested bands of 2, 3, 4 at
+    1/20; where the region of 2 minima forks (1/20, beta > 5 mrad) one band cannot follow it,
+    which is most of the lines' Ec there (1.4 % against the paper's 0.85 %).
     """
 
     def __init__(self, band_counts, low_lines, high_lines):
@@ -47,7 +51,7 @@ class LineClassifier:
     @classmethod
     def fit(cls, counts: np.ndarray, axes) -> "LineClassifier":
         """Fit the bands to counts (flattened in the C order of the grid of ``axes`` = (alpha,
-        beta, gy) axes), following steps (1)-(4) of the class docstring."""
+        beta, gy) axes), following steps (1)-(5) of the class docstring."""
         alpha, beta, gy = axes
         grid = np.asarray(counts).reshape(alpha.size, beta.size, gy.size)
         values = np.arange(int(grid.max()) + 1)
@@ -134,7 +138,11 @@ class LineClassifier:
     paper); (2) for each k >= 2, each beta row of that map is split into runs of consecutive gy
     nodes with count >= k; (3) the rows with the most common number of runs define the bands (the
     j-th run of a row belongs to band j); (4) each band's lower and upper edges (half a gy step
-    outside its first and last node) are fitted by least squares with straight lines in beta.
+    outside its first and last node) are fitted by least squares with straight lines in beta;
+    (5) all lines are then moved together by Nelder-Mead (restarted) to minimise Ec (eq 56) over
+    the grid. With S1002/UIC60 this gives two bands of 2 at 1/40 and nested bands of 2, 3, 4 at
+    1/20; where the region of 2 minima forks (1/20, beta > 5 mrad) one band cannot follow it,
+    which is most of the lines' Ec there (1.4 % against the paper's 0.85 %).
     """
 
     def __init__(self, band_counts, low_lines, high_lines):
@@ -145,7 +153,7 @@ class LineClassifier:
     @classmethod
     def fit(cls, counts: np.ndarray, axes) -> "LineClassifier":
         """Fit the bands to counts (flattened in the C order of the grid of ``axes`` = (alpha,
-        beta, gy) axes), following steps (1)-(4) of the class docstring."""
+        beta, gy) axes), following steps (1)-(5) of the class docstring."""
         alpha, beta, gy = axes
         grid = np.asarray(counts).reshape(alpha.size, beta.size, gy.size)
         values = np.arange(int(grid.max()) + 1)

@@ -9,9 +9,16 @@ about 1 % of the available data for training, we default to more). The network i
 (x_w, y_w) ordered by y_w, each scaled to [-1, 1] over the training set. Training is
 Levenberg-Marquardt with early stopping (:mod:`~raildyn.contact.levenberg_marquardt`).
 
-Evaluation: E_k of eq (58) on the test set at 1 mm, comparing rail points (x_r, y_r) as the paper
-does (computed exactly from the predicted wheel points), E_NN of eq (59) with A_k the number of
-Table 3 configurations with k minima, and Ec of eq (56) of both classifiers.
+Hidden sizes (:data:`HIDDEN`): Fig 19 of the paper has its minimum near 25 neurons with ~18,000
+training samples; with 30,000 samples the test error of the 1-point network at 1/40 kept falling
+(`raildyn nn sweep --laying-angle 1/40 --points 1 --hidden 25,50,75 --samples 30000`: E_1 =
+2.11, 1.37, 0.81 %), so we use more neurons where the 15-minute training budget allows.
+
+Evaluation: E_k of eq (58) at 1 mm, comparing rail points (x_r, y_r) as the paper does (computed
+exactly from the predicted wheel points) -- on the grid test set after training, and on
+configurations between the grid nodes in :func:`evaluation_lines` --, E_NN of eq (59) with A_k
+the number of Table 3 configurations with k minima, Ec of eq (56) of both classifiers, and e_DNN
+of Table 10.
 """
 
 from __future__ import annotations
