@@ -8,6 +8,7 @@ from . import diff  # noqa: F401  (registers DIFF)
 from . import grid, simplex, compass  # noqa: F401  (register GRID, SIMPLEX, COMPASS)
 from . import dist  # noqa: F401  (registers DIST)
 from . import table  # noqa: F401  (registers TABLE)
+from . import nn  # noqa: F401  (registers NN)
 from .base import ContactBackend, ContactPoint, ContactPoints, backend_for, backend_names, detect, get_backend
 from .pair import WheelRailPair
 

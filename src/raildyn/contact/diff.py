@@ -168,8 +168,9 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
 _DIAGONAL = np.arange(4)
 
 
-def difference_hessian(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Second derivatives (D_xx, D_xy, D_yy) of D (eq 37) at the points of ``t`` (eval'd with r'')."""
+def difference_derivatives(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, ...]:
+    """First and second derivatives (D_x, D_y, D_xx, D_xy, D_yy) of D (eqs 36-37) at the points
+    of ``t`` (evaluated with r'')."""
     r, dr, ddr, x, Q, db, ddb = t.r, t.dr, t.ddr, t.x, t.Q, t.db, t.ddb
     # derivatives of p_w = (x, y, -Q): first (1, 0, x/Q), (0, 1, -r r'/Q); second only in z
     zx, zy = x / Q, -r * dr / Q
@@ -177,10 +178,25 @@ def difference_hessian(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, np.ndarra
     zxy = -x * r * dr / Q**3
     zyy = -(dr**2 + r * ddr) / Q + (r * dr) ** 2 / Q**3
     r2x, r2y = rot.r21 + rot.r23 * zx, rot.r22 + rot.r23 * zy
-    D_xx = rot.r33 * zxx - ddb * r2x**2 - db * rot.r23 * zxx
+    D_x = rot.r33 * zx - db * r2x                              # eq (36), r31 = 0
+    D_y = rot.r32 + rot.r33 * zy - db * r2y
+    D_xx = rot.r33 * zxx - ddb * r2x**2 - db * rot.r23 * zxx   # eq (37)
     D_xy = rot.r33 * zxy - ddb * r2x * r2y - db * rot.r23 * zxy
     D_yy = rot.r33 * zyy - ddb * r2y**2 - db * rot.r23 * zyy
-    return D_xx, D_xy, D_yy
+    return D_x, D_y, D_xx, D_xy, D_yy
+
+
+def trace_at(pair, R: np.ndarray, gy, x, y) -> tuple[_Rotation, _Trace]:
+    """The rotation entries and the profile values (r, r', r'', Q, Y, b, b', b'') at arbitrary
+    wheel points (x, y) [m] of configurations with rotations R (k, 3, 3) and shifts gy (k,), for
+    :func:`difference_derivatives` (F, dF and valid are left unset)."""
+    rot, t = _Rotation(R), _Trace()
+    t.x, t.y = x, y
+    t.r, t.dr, t.ddr = pair.wheel_radius(y)
+    t.Q = np.sqrt(t.r**2 - x**2)
+    t.Y = gy + rot.r21 * x + rot.r22 * y - rot.r23 * t.Q            # eq (35)
+    t.b, t.db, t.ddb = pair.rail_height(t.Y)
+    return rot, t
 
 
 class ScalarEquationBackend(ContactBackend):
@@ -268,7 +284,7 @@ class Diff(ScalarEquationBackend):
         # checks (1)-(4): valid traced root where F vanishes
         keep = np.nonzero(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE))[0]
         index, rot, t = index[keep], rot.take(keep), t.take(keep)
-        D_xx, D_xy, D_yy = difference_hessian(rot, t)
+        D_xx, D_xy, D_yy = difference_derivatives(rot, t)[2:]
         keep = np.nonzero((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0))[0]   # (5), eq (38)
         index, rot, t = index[keep], rot.take(keep), t.take(keep)
         keep = self._unique(index, t.x, t.y)

@@ -1,0 +1,58 @@
+"""NN contact backend speed: one online call, batched per configuration over 1e5 configurations
+(with DIFF beside it), the parts of a batched call, and (--train) the training time of one laying
+angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train]`.
+
+Targets (issue 6): one online call <= 20 us, <= 0.5 us per configuration batched over 1e5;
+full training of one laying angle <= 15 min on one core.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
+from raildyn.contact import WheelRailPair, backend_for
+from raildyn.contact.nn import NeuralNetwork
+from raildyn.contact.metrics import table_9_sample
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--laying-angle", type=float, default=1 / 40)
+    parser.add_argument("--train", action="store_true", help="also time a full training (minutes)")
+    args = parser.parse_args()
+    pair = WheelRailPair(laying_angle=args.laying_angle)
+    print(f"{pair!r}")
+    nn, diff = backend_for("NN", pair), backend_for("DIFF", pair)
+    networks_only = NeuralNetwork(pair, newton_steps=0)
+    gy, yaw, roll = table_9_sample(100_000, seed=1)
+    for name, backend in (("NN", nn), ("NN, newton_steps=0", networks_only)):
+        batched = best_time(lambda: backend.find(gy, yaw, roll), 3) / gy.size
+        single = best_time(lambda: [backend.find(gy[i], yaw[i], roll[i]) for i in range(200)], 3) / 200
+        print(f"{name:>20}: batched over {gy.size} configurations {batched * 1e6:8.3f} us/configuration; "
+              f"one online call {single * 1e6:8.1f} us")
+    n = 10_000
+    diff_batched = best_time(lambda: diff.find(gy[:n], yaw[:n], roll[:n]), 1) / n
+    print(f"{'DIFF':>20}: batched over {n} configurations {diff_batched * 1e6:8.1f} us/configuration")
+    model = nn.model
+    scaled = model.scale(yaw, roll, gy)
+    parts = {
+        "classify (transitions)": lambda: model.transitions.predict(yaw, roll, gy),
+        "classify (lines)": lambda: model.lines.predict(yaw, roll, gy),
+        f"network k=1 ({model.networks[1].layout.hidden} hidden)": lambda: model.networks[1].predict(scaled),
+    }
+    print("parts of a batched call:")
+    for name, call in parts.items():
+        print(f"  {name:<26} {best_time(call, 3) / gy.size * 1e6:8.3f} us/configuration")
+    if args.train:
+        from raildyn.contact.nn_training import train_model
+
+        start = time.perf_counter()
+        _, report = train_model(pair)
+        print(f"training (DIFF data cached): {time.perf_counter() - start:.0f} s; "
+              + ", ".join(f"k={k}: {row['result'].epochs} epochs {row['result'].seconds:.0f} s" for k, row in report.items()))
+
+
+if __name__ == "__main__":
+    main()
