@@ -68,7 +68,7 @@ import numpy as np
 
 from ..errors import ContactError
 from .base import Configuration, ContactPoints, make_points, register
-from .diff import _CHUNK, _REFINE_STEPS, Diff, ScalarEquationBackend, _Rotation, chunks
+from .diff import difference_derivatives, trace_at, _CHUNK, _REFINE_STEPS, Diff, ScalarEquationBackend, _Rotation, chunks
 
 _ROOT_TOLERANCE = 1e-10     # [m] |F| (or |d2|) at an accepted root; F is a length
 _REFINE_TOLERANCE = 1e-12   # [m] |F| at which the refinement stops
@@ -268,6 +268,13 @@ class Dist(ScalarEquationBackend):
             keep = np.ones(index.shape, dtype=bool)
         else:
             keep = penetration >= 0.0                                           # eq (32)
+        # a minimum of the distance is one of the vertical difference D too where the surfaces are
+        # not conformal: on S1002's flange root against UIC60's gauge corner (both 13 mm arcs) eq
+        # (33) also passes the saddle between the flank and the root contacts (a third point that
+        # doubled the flange force of the S-curve run); D's Hessian (eq 38) there is not positive
+        D_xx, D_xy, D_yy = difference_derivatives(*trace_at(self.pair, R[index], config.lateral_displacement[index],
+                                                            x, roots))[2:]
+        keep &= (D_xx > 0.0) & (D_xx * D_yy - D_xy**2 > 0.0)
         return index[keep], x[keep], roots[keep], penetration[keep]
 
     def _roots(self, config, R, global_index, y, values, residual):
