@@ -268,13 +268,18 @@ class Dist(ScalarEquationBackend):
             keep = np.ones(index.shape, dtype=bool)
         else:
             keep = penetration >= 0.0                                           # eq (32)
-        # a minimum of the distance is one of the vertical difference D too where the surfaces are
-        # not conformal: on S1002's flange root against UIC60's gauge corner (both 13 mm arcs) eq
-        # (33) also passes the saddle between the flank and the root contacts (a third point that
-        # doubled the flange force of the S-curve run); D's Hessian (eq 38) there is not positive
+        # the saddle between two contacts: on S1002's conformal flange root against UIC60's gauge
+        # corner (both 13 mm arcs) eq (33) also passes the point between the flank and the root
+        # contacts, which counted as a third contact doubled the flange force of the S-curve run.
+        # Such a point lies between two others of its wheel and D's Hessian (eq 38) is not
+        # positive there; an outer point keeps its place even so (a flank contact, displaced from
+        # DIFF's by ~tan(70 deg) p along the flank, can see an indefinite D)
         D_xx, D_xy, D_yy = difference_derivatives(*trace_at(self.pair, R[index], config.lateral_displacement[index],
                                                             x, roots))[2:]
-        keep &= (D_xx > 0.0) & (D_xx * D_yy - D_xy**2 > 0.0)
+        same = index[1:] == index[:-1]
+        inner = np.zeros(index.shape, dtype=bool)
+        inner[1:-1] = same[:-1] & same[1:]
+        keep &= ~(inner & ~((D_xx > 0.0) & (D_xx * D_yy - D_xy**2 > 0.0)))
         return index[keep], x[keep], roots[keep], penetration[keep]
 
     def _roots(self, config, R, global_index, y, values, residual):
