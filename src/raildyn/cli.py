@@ -167,7 +167,7 @@ def _run(args: argparse.Namespace) -> int:
     import dataclasses
 
     from .plotting import save_run_figures
-    from .scenario import Simulation, load_scenario
+    from .scenario import Simulation, load_scenario, shortest_duration
     from .units import parse_quantity
 
     scenario = load_scenario(args.scenario)
@@ -175,6 +175,9 @@ def _run(args: argparse.Namespace) -> int:
         duration = parse_quantity(args.duration, "time", where="--duration")
         if not duration > 0.0:
             raise OptionError(f"--duration: {args.duration!r} must be positive")
+        if duration < shortest_duration():
+            raise OptionError(f"--duration: {args.duration!r} is shorter than the integrator's first step "
+                              f"{shortest_duration() * 1e3:g} ms")
         scenario = dataclasses.replace(scenario, duration=duration, distance=None)
     simulation = Simulation(scenario, contact=args.contact, creep=args.creep)
     print(simulation.summary(), flush=True)

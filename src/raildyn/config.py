@@ -22,7 +22,11 @@ from .units import parse_quantity
 def load_yaml(path: str | Path) -> Any:
     """Load a YAML file; a missing file or a syntax error raises :class:`ScenarioError`."""
     path = Path(path)
-    if not path.is_file():
+    try:
+        found = path.is_file()
+    except (OSError, ValueError) as exc:  # a name too long, or with a NUL character
+        raise ScenarioError(f"{path}: not a usable file name ({exc})") from None
+    if not found:
         raise ScenarioError(f"{path}: file not found")
     try:
         with path.open(encoding="utf-8") as stream:
@@ -59,30 +63,40 @@ class Section:
     """Typed access to one mapping of an input file, recording problems in ``problems``.
 
     ``path`` is the dotted key path of this mapping inside the file ('' for the top level).
-    Each getter returns the value read or, after recording a problem, ``None``.
+    Each getter returns the value read or, after recording a problem, ``None``. A value that is not
+    a mapping is one problem: the section is then ``broken`` and its required keys are not
+    reported missing one by one.
     """
 
     def __init__(self, data: Any, problems: Problems, path: str = ""):
         self.problems = problems
         self.path = path
         self.used: set[str] = set()
+        self.broken = False
         if data is None:
             data = {}
         if not isinstance(data, dict):
             problems.add(path, f"expected a mapping of keys, got {type(data).__name__} {data!r}")
             data = {}
+            self.broken = True
         self.data: dict = data
 
     def key_path(self, key: str) -> str:
         return f"{self.path}.{key}" if self.path else key
 
     def raw(self, key: str, default: Any = _MISSING, required: bool = False) -> Any:
-        """The value at ``key`` unconverted; records 'missing' if required and absent."""
+        """The value at ``key`` unconverted; records 'missing' if required and absent.
+
+        A key written without a value (``gauge:`` or ``gauge: null``) counts as not given: the
+        default applies, and a required key is reported as having no value.
+        """
         self.used.add(key)
-        if key in self.data:
+        if self.data.get(key) is not None:
             return self.data[key]
+        if required and not self.broken:
+            self.problems.add(self.key_path(key), "has no value (required)" if key in self.data else "missing (required)")
+            return None
         if required:
-            self.problems.add(self.key_path(key), "missing (required)")
             return None
         return None if default is _MISSING else default
 

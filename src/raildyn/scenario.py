@@ -12,7 +12,7 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
     track: ../tracks/s_curve_r190.yaml
                               # track YAML file, relative to this file (required); the rail profile,
                               # laying angle and gauge of the wheel-rail pair come from the track
-    speed: 40 km/h            # forward speed, constant, >= 0 (required); 0 only with run.duration
+    speed: 40 km/h            # forward speed, constant, in [0, 720 km/h] (required); 0 only with run.duration
     contact:                  # optional mapping; every key has a default
       method: DIFF            # contact-point method, one of raildyn.contact.backend_names()
                               # (COMPASS, DIFF, DIST, GRID, SIMPLEX; any case); default DIFF
@@ -22,22 +22,22 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
       friction: 0.4           # friction coefficient in [0, 1]; default: WheelRailSettings' (0.4)
       wheel: S1002            # wheel profile: a standard name, or a profile file (a name with an
                               # extension) relative to this file; default S1002
-      youngs_modulus: 210 GPa # Young's modulus of wheel and rail, > 0; default steel's
+      youngs_modulus: 210 GPa # Young's modulus of wheel and rail, in [1 GPa, 10000 GPa]; default steel's
       poisson: 0.28           # Poisson's ratio in [0, 0.5); default steel's
-      normal_damping: 1.0     # Hunt-Crossley coefficient c of N = K p^1.5 (1 + c p') [s/m], >= 0,
+      normal_damping: 1.0     # Hunt-Crossley coefficient c of N = K p^1.5 (1 + c p') [s/m], in [0, 1000],
                               # a bare number (units.py has no s/m unit yet); default 1.0
     run:                      # required: exactly one of duration and distance
-      duration: 19 s          # simulated time, > 0
-      distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed)
+      duration: 19 s          # simulated time, at least the integrator's first step (0.01 ms)
+      distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed, as above)
       start: auto             # track position s [m] of the vehicle frame's origin (x = 0 of the
                               # vehicle file) at t = 0; auto (default): the rear wheelset at s = 0,
                               # i.e. start = -min(wheelset x)
       initial_lateral_displacement: 0 mm
-                              # sideways shift of every body at t = 0 (kinematic-oscillation runs);
-                              # default 0
+                              # sideways shift of every body at t = 0 (kinematic-oscillation runs),
+                              # in [-50 mm, 50 mm]; default 0
     solver:                   # optional; defaults from raildyn.simulation.SolverSettings
       method: BDF             # one of raildyn.simulation.SOLVERS (BDF, Radau); default BDF
-      rtol: 1e-4              # relative tolerance, > 0
+      rtol: 1e-4              # relative tolerance, in [1e-12, 1]
       atol_position: 1e-7     # absolute tolerance of positions [m, rad], > 0
       atol_velocity: 1e-5     # of velocities [m/s, rad/s], > 0
       atol_spin: 1e-3         # of the wheelsets' spin speeds [rad/s], > 0
@@ -80,6 +80,25 @@ from .units import MM
 
 #: default results folder of a scenario, relative to the working folder; {name} is the scenario name
 DEFAULT_OUTPUT_FOLDER = "results/{name}"
+
+# plausibility limits (SI): values beyond them are not a railway vehicle and overflow the model
+#: highest speed [m/s] (720 km/h, above any railway vehicle)
+MAX_SPEED = 200.0
+#: Young's modulus range [Pa] of wheel and rail (1 GPa .. 10000 GPa; steel 210 GPa)
+YOUNGS_MODULUS_RANGE = (1.0e9, 1.0e13)
+#: largest Hunt-Crossley damping coefficient [s/m]
+MAX_NORMAL_DAMPING = 1000.0
+#: largest initial lateral displacement [m]: beyond it the wheels stand beside the rails
+MAX_INITIAL_LATERAL_DISPLACEMENT = 0.05
+#: smallest relative tolerance of the integration (scipy raises smaller ones to 100 eps with a warning)
+MIN_RTOL = 1.0e-12
+
+
+def shortest_duration() -> float:
+    """The shortest run [s]: the integrator's first step (:class:`raildyn.simulation.SolverSettings`)."""
+    from .simulation import SolverSettings
+
+    return SolverSettings().first_step
 
 
 @dataclass
@@ -169,7 +188,12 @@ def _read_file(top: Section, key: str, loader) -> tuple[Path | None, Any]:
         return None, None
     base = Path(problems.source).parent
     path = _display(base / Path(spec).expanduser())
-    if not path.is_file():
+    try:
+        found = path.is_file()
+    except (OSError, ValueError) as exc:  # a name too long, or with a NUL character
+        problems.add(key, f"{spec!r} is not a usable file name ({exc})")
+        return None, None
+    if not found:
         problems.add(key, f"file {spec!r} not found (looked for {path}; paths are relative to the scenario file)")
         return path, None
     try:
@@ -202,6 +226,14 @@ def _bounded(section: Section, key: str, default: float, low: float, high: float
     return value
 
 
+def _within(section: Section, key: str, value: float | None, low: float, high: float, text: str) -> float | None:
+    """``value`` if low <= value <= high, else None after recording that ``key`` must lie in ``text``."""
+    if value is None or low <= value <= high:
+        return value
+    section.problems.add(section.key_path(key), f"{section.data[key]!r} must lie in {text}")
+    return None
+
+
 def _read_contact(top: Section, source: Path) -> dict:
     from .contact import backend_names
     from .contact.creep import CREEP_MODELS
@@ -214,11 +246,15 @@ def _read_contact(top: Section, source: Path) -> dict:
         "contact_method": section.choice("method", backend_names(), defaults["contact_method"]),
         "creep_model": section.choice("creep_model", sorted(CREEP_MODELS), defaults["creep_model"]),
         "friction": _bounded(section, "friction", defaults["friction"], 0.0, 1.0),
-        "youngs_modulus": section.quantity("youngs_modulus", "pressure", defaults["youngs_modulus"], positive=True),
+        "youngs_modulus": _within(section, "youngs_modulus",
+                                  section.quantity("youngs_modulus", "pressure", defaults["youngs_modulus"], positive=True),
+                                  *YOUNGS_MODULUS_RANGE, "[1 GPa, 10000 GPa]"),
         "poisson": _bounded(section, "poisson", defaults["poisson"], 0.0, 0.5, high_open=True),
     }
     count = len(top.problems.lines)
-    values["normal_damping"] = _number(section, "normal_damping", defaults["normal_damping"], nonnegative=True)
+    values["normal_damping"] = _within(section, "normal_damping", _number(section, "normal_damping",
+                                       defaults["normal_damping"], nonnegative=True), 0.0, MAX_NORMAL_DAMPING,
+                                       f"[0, {MAX_NORMAL_DAMPING:g}] s/m")
     if len(top.problems.lines) > count and top.problems.lines[-1].endswith("give a bare number"):
         top.problems.lines[-1] = (f"{source}: contact.normal_damping: {section.data['normal_damping']!r}: "
                                   f"give a bare number in s/m (units.py has no s/m unit)")
@@ -233,6 +269,8 @@ def _read_contact(top: Section, source: Path) -> dict:
             values["wheel"] = spec
         except ScenarioError as exc:
             top.problems.lines.extend(str(exc).splitlines())
+        except (OSError, ValueError) as exc:  # a file name too long or with a NUL character
+            top.problems.add("contact.wheel", f"{wheel!r} is not a usable profile file name ({exc})")
     section.finish()
     return values
 
@@ -242,8 +280,8 @@ def _read_run(top: Section, speed: float | None, vehicle) -> dict:
     problems = top.problems
     duration = section.quantity("duration", "time", positive=True)
     distance = section.quantity("distance", "length", positive=True)
-    given = [key for key in ("duration", "distance") if key in section.data]
-    if "run" in top.data and not given:
+    given = [key for key in ("duration", "distance") if section.data.get(key) is not None]
+    if "run" in top.data and not given and not section.broken:
         problems.add("run", "give exactly one of duration (e.g. '19 s') or distance (e.g. '211 m')")
     elif len(given) == 2:
         problems.add("run", f"give exactly one of duration and distance, not both "
@@ -255,6 +293,11 @@ def _read_run(top: Section, speed: float | None, vehicle) -> dict:
         else:
             problems.add("run.distance", f"{section.data['distance']!r} cannot be travelled at speed 0; "
                                          f"give a positive speed or a run.duration")
+    if duration is not None and duration < shortest_duration():
+        key = given[0] if len(given) == 1 else "duration"
+        problems.add(f"run.{key}", f"{section.data.get(key)!r} gives a run of {duration:g} s, shorter than the "
+                                   f"integrator's first step {shortest_duration() * 1e3:g} ms")
+        duration = None
     start_value = section.raw("start", "auto")
     start, start_auto = None, False
     if isinstance(start_value, str) and start_value.strip().lower() == "auto":
@@ -265,7 +308,10 @@ def _read_run(top: Section, speed: float | None, vehicle) -> dict:
         start = section.quantity("start", "length")
         if start is None and problems.lines and "is not a quantity" in problems.lines[-1]:
             problems.lines[-1] += " or auto"
-    lateral = section.quantity("initial_lateral_displacement", "length", 0.0)
+    lateral = _within(section, "initial_lateral_displacement",
+                      section.quantity("initial_lateral_displacement", "length", 0.0),
+                      -MAX_INITIAL_LATERAL_DISPLACEMENT, MAX_INITIAL_LATERAL_DISPLACEMENT,
+                      f"[-{MAX_INITIAL_LATERAL_DISPLACEMENT / MM:g} mm, {MAX_INITIAL_LATERAL_DISPLACEMENT / MM:g} mm]")
     section.finish()
     return {"duration": duration, "distance": distance, "start": start, "start_auto": start_auto,
             "initial_lateral_displacement": lateral}
@@ -277,7 +323,8 @@ def _read_solver(top: Section):
     defaults = _defaults(SolverSettings)
     section = Section(top.raw("solver", {}), top.problems, "solver")
     values = {"method": section.choice("method", SOLVERS, defaults["method"])}
-    values["rtol"] = _number(section, "rtol", defaults["rtol"], positive=True)
+    values["rtol"] = _within(section, "rtol", _number(section, "rtol", defaults["rtol"], positive=True), MIN_RTOL, 1.0,
+                             f"[{MIN_RTOL:g}, 1]")
     for key in ("atol_position", "atol_velocity", "atol_spin"):  # mixed units: bare SI numbers
         values[key] = _number(section, key, defaults[key], positive=True)
     for key in ("max_step", "output_step"):
@@ -333,7 +380,8 @@ def load_scenario(path: str | Path) -> Scenario:
     description = top.string("description", "")
     vehicle_file, vehicle = _read_file(top, "vehicle", Vehicle.from_yaml)
     track_file, track = _read_file(top, "track", Track.from_yaml)
-    speed = top.quantity("speed", "speed", required=True, nonnegative=True)
+    speed = _within(top, "speed", top.quantity("speed", "speed", required=True, nonnegative=True), 0.0, MAX_SPEED,
+                    f"[0, {MAX_SPEED * 3.6:g} km/h]")
     contact = _read_contact(top, path)
     run = _read_run(top, speed, vehicle)
     solver = _read_solver(top)

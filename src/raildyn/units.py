@@ -67,7 +67,10 @@ def parse_quantity(value: object, dimension: str | None = None, *, where: str = 
     if isinstance(value, bool):
         raise ScenarioError(f"{where}: {value!r} is not a quantity; give a number or '<number> <unit>'")
     if isinstance(value, Real):
-        result = float(value)
+        try:
+            result = float(value)
+        except OverflowError:  # an int beyond the float range, e.g. 10**400
+            raise ScenarioError(f"{where}: {value!r} is not a finite number") from None
     elif isinstance(value, str):
         result = _parse_string(value, dimension, where)
     else:

@@ -57,6 +57,8 @@ STANDARD_GAUGE = 1.435
 STANDARD_CANT_BASE = 1.500
 #: default laying angle [rad]: rail inclination 1:40
 STANDARD_LAYING_ANGLE = math.atan(1.0 / 40.0)
+#: longest track [m]: the projection of eq (3) keeps a station every metre of it
+MAX_TRACK_LENGTH = 1.0e6
 
 
 class Track:
@@ -85,6 +87,9 @@ class Track:
                 raise ScenarioError(f"track {name}: {label} {value!r} m must be positive")
         if not (math.isfinite(laying_angle) and laying_angle >= 0.0):
             raise ScenarioError(f"track {name}: laying_angle {laying_angle!r} rad must be zero or positive")
+        total = math.fsum(getattr(segment, "length", 0.0) for segment in segments)
+        if not total <= MAX_TRACK_LENGTH:
+            raise ScenarioError(f"track {name}: total length {total:g} m exceeds the {MAX_TRACK_LENGTH:g} m a track may have")
         self.alignment = Alignment(segments)
         self.segments = self.alignment.segments
         self.length = self.alignment.length
@@ -209,12 +214,17 @@ class Track:
             problems.add("segments", "the list is empty; a track needs at least one segment")
         segments, kinds = [], []
         for index, entry in enumerate(entries):
+            if entry is None:
+                problems.add(f"segments[{index}]", "empty entry; give a mapping such as {type: straight, length: 50 m}")
             section = Section(entry, problems, f"segments[{index}]")
             kind, segment = _read_segment(section, cant_base) if isinstance(entry, dict) else (None, None)
             kinds.append(kind)
             segments.append(segment)
         for index, message in sequence_problems(kinds):
             problems.add(f"segments[{index}].type", message)
+        total = math.fsum(segment.length for segment in segments if segment is not None)
+        if not total <= MAX_TRACK_LENGTH:
+            problems.add("segments", f"total length {total:g} m exceeds the {MAX_TRACK_LENGTH:g} m a track may have")
         top.finish()
         problems.raise_if_any()
         return cls(
@@ -242,7 +252,12 @@ def resolve_rail(rail, folder: str | Path | None):
 def _load_rail(spec, where: str):
     from ..profiles import load_rail
 
-    return load_rail(spec, where)
+    try:
+        return load_rail(spec, where)
+    except (OSError, ValueError) as exc:  # a file name too long or with a NUL character (not a ScenarioError)
+        if isinstance(exc, ScenarioError):
+            raise
+        raise ScenarioError(f"{where}: {str(spec)!r} is not a usable profile file name ({exc})") from None
 
 
 def _length_or_angle(value) -> tuple[str, float] | None:

@@ -328,7 +328,7 @@ def _read_templates(top: Section) -> dict[str, _Template]:
                 top.problems.add(body.key_path("template"), "a template cannot contain template instances")
                 continue
             bodies[str(body_name)] = _read_body(body)
-        if not bodies and "bodies" in inner.data:
+        if not bodies and "bodies" in inner.data and not bodies_section.broken:
             top.problems.add(inner.key_path("bodies"), "empty: a template needs at least one body")
         elements = [_read_element(Section(entry, top.problems, inner.key_path(f"elements[{index}]")))
                     for index, entry in enumerate(inner.sequence("elements"))]
@@ -339,7 +339,7 @@ def _read_templates(top: Section) -> dict[str, _Template]:
 
 def _read_bodies(top: Section, templates: dict[str, _Template]) -> tuple[dict[str, _BodySpec], list[_Instance]]:
     section = Section(top.raw("bodies", required=True), top.problems, "bodies")
-    if "bodies" in top.data and not section.data:
+    if "bodies" in top.data and not section.data and not section.broken:
         top.problems.add("bodies", "empty: a vehicle needs at least one body (and a wheelset)")
     direct, instances = {}, []
     for body_name in section.data:
@@ -398,7 +398,7 @@ def _triple(section: Section, key: str, dimension: str, *, required: bool = Fals
         section.problems.add(section.key_path(key), f"{value!r} must be a list of three values (x, y, z)")
         return None
     items = Section({f"{key}[{i}]": item for i, item in enumerate(value)}, section.problems, section.path)
-    parsed = tuple(items.quantity(f"{key}[{i}]", dimension, positive=positive, nonnegative=nonnegative)
+    parsed = tuple(items.quantity(f"{key}[{i}]", dimension, required=True, positive=positive, nonnegative=nonnegative)
                    for i in range(3))
     return None if None in parsed else parsed
 
@@ -423,7 +423,7 @@ def _read_mirror(section: Section) -> list | None:
     if not isinstance(mirror, bool):
         section.problems.add(section.key_path("mirror"), f"{mirror!r} must be true or false")
         return None
-    if mirrored and "mirror" in section.data and not mirror:
+    if mirrored and section.data.get("mirror") is not None and not mirror:
         section.problems.add(section.key_path("mirror"), f"false contradicts y: {section.data['y']!r}")
         return None
     if y is None:
@@ -472,7 +472,7 @@ def _read_element(section: Section) -> _ElementSpec:
         values["table"] = table
         free_play = section.quantity("free_play", "length", nonnegative=True)
         if table is not None:
-            if free_play is None and "free_play" not in section.data:
+            if free_play is None and section.data.get("free_play") is None:
                 free_play = table[0][0]
             elif free_play is not None and free_play != table[0][0]:
                 section.problems.add(section.key_path("table[0]"), f"the table must start at the free play "
@@ -483,7 +483,7 @@ def _read_element(section: Section) -> _ElementSpec:
         values["stiffness"] = section.quantity("stiffness", "rotational stiffness", required=True, nonnegative=True)
         values["damping"] = section.quantity("damping", "rotational damping", 0.0, nonnegative=True)
     section.finish()
-    spec.complete = (len(section.problems.lines) == count and None not in values.values()
+    spec.complete = (len(section.problems.lines) == count and None not in values.values() and between is not None
                      and (kind not in _LOCATED_TYPES or None not in (spec.x, spec.ys, spec.height)))
     return spec
 
@@ -504,8 +504,8 @@ def _read_table(section: Section) -> tuple | None:
             ok = False
             continue
         items = Section({f"table[{index}][0]": row[0], f"table[{index}][1]": row[1]}, section.problems, section.path)
-        d = items.quantity(f"table[{index}][0]", "length")
-        f = items.quantity(f"table[{index}][1]", "force")
+        d = items.quantity(f"table[{index}][0]", "length", required=True)
+        f = items.quantity(f"table[{index}][1]", "force", required=True)
         if d is None or f is None:
             ok = False
         parsed.append((d, f))
