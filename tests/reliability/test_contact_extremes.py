@@ -1,0 +1,125 @@
+"""Every registered contact backend over and beyond its input range.
+
+Lateral displacements far outside the flange clearance, huge yaw and roll, vertical positions far
+above and below the rail, NaN and inf, empty arrays: each call returns finite contact points on
+both profiles' domains, or no points ("no contact"), or raises ContactError -- never NaN, never a
+point off the profiles. Backends are taken from the registry (``backend_names()``), so the NN
+and TABLE backends are covered once they register.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from raildyn.contact import WheelRailPair, backend_for, backend_names
+from raildyn.errors import ContactError
+
+BACKENDS = backend_names()
+#: yaw range of the fuzzing [rad]: six times Table 9's; beyond it see the known failures at the end
+MAX_YAW = 0.3
+FIELDS = ("wheel", "rail", "penetration", "contact_angle", "rolling_radius", "normal", "wheel_curvature",
+          "rail_curvature")
+
+
+@pytest.fixture(scope="module")
+def pair():
+    return WheelRailPair(wheel="S1002", rail="UIC60", laying_angle=1 / 40)
+
+
+def _check(points, pair, n, side):
+    """Finite values; points on the wheel's and the rail's domains (given for the left side, y > 0;
+    the right side is their mirror image); configuration indices in range."""
+    sign = 1.0 if side == "left" else -1.0
+    assert points.n_configurations == n
+    for name in FIELDS:
+        assert np.all(np.isfinite(getattr(points, name))), f"{name} is not finite"
+    if points.size:
+        assert points.config.min() >= 0 and points.config.max() < n
+        lo, hi = pair.wheel_domain
+        assert np.all((sign * points.wheel[:, 1] >= lo) & (sign * points.wheel[:, 1] <= hi)), "wheel point off the wheel profile"
+        lo, hi = pair.rail_domain
+        assert np.all((sign * points.rail[:, 1] >= lo) & (sign * points.rail[:, 1] <= hi)), "rail point off the rail profile"
+        assert np.allclose(np.linalg.norm(points.normal, axis=1), 1.0)
+        assert np.all(points.rolling_radius > 0)
+
+
+configurations = st.integers(1, 8).flatmap(lambda n: st.tuples(
+    st.lists(st.floats(-0.3, 0.3), min_size=n, max_size=n),                      # Gy [m], clearance ~ 10 mm
+    st.lists(st.floats(-MAX_YAW, MAX_YAW), min_size=n, max_size=n),              # yaw [rad]
+    st.lists(st.floats(-1.0, 1.0), min_size=n, max_size=n),                      # roll [rad]
+    st.one_of(st.none(), st.lists(st.floats(-0.5, 1.0), min_size=n, max_size=n)),  # Gz [m] or touching
+    st.sampled_from(["left", "right"]),
+))
+
+
+@pytest.mark.parametrize("method", BACKENDS)
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(configuration=configurations)
+def test_extreme_configurations_give_finite_points_on_the_profiles_or_a_contact_error(pair, method, configuration):
+    gy, yaw, roll, gz, side = configuration
+    backend = backend_for(method, pair)
+    try:
+        points = backend.find(np.array(gy), np.array(yaw), np.array(roll), None if gz is None else np.array(gz), side)
+    except ContactError as exc:
+        assert str(exc) and "\n" not in str(exc)
+        return
+    _check(points, pair, len(gy), side)
+
+
+@pytest.mark.parametrize("method", BACKENDS)
+@pytest.mark.parametrize("field", ["lateral_displacement", "yaw", "roll", "vertical_position"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_non_finite_inputs_are_a_contact_error_naming_the_input(pair, method, field, bad):
+    values = {"lateral_displacement": [0.0, 1e-3], "yaw": [0.0, 0.0], "roll": [0.0, 0.0], "vertical_position": None}
+    values[field] = [0.0, bad]
+    with pytest.raises(ContactError, match=rf"^{field} = {bad} is not a finite number"):
+        backend_for(method, pair).find(**values)
+
+
+@pytest.mark.parametrize("method", BACKENDS)
+@pytest.mark.parametrize("gz", [None, []])
+def test_no_configurations_give_no_points(pair, method, gz):
+    points = backend_for(method, pair).find(np.zeros(0), np.zeros(0), np.zeros(0), None if gz is None else np.zeros(0))
+    assert points.n_configurations == 0 and points.size == 0
+
+
+@pytest.mark.parametrize("method", BACKENDS)
+def test_a_wheel_lifted_far_above_the_rail_has_no_contact(pair, method):
+    # Gz is the wheelset centre height (eq 12); a metre above the nominal radius nothing touches
+    points = backend_for(method, pair).find([0.0, 5e-3], [0.0, 0.01], [0.0, 0.0], [1.5, 1.5])
+    assert points.size == 0 and np.all(points.counts() == 0)
+
+
+@pytest.mark.parametrize("method", BACKENDS)
+def test_a_wheel_pressed_far_into_the_rail_is_finite_or_a_contact_error(pair, method):
+    try:
+        points = backend_for(method, pair).find([0.0, 5e-3], [0.0, 0.01], [0.0, 0.0], [-0.5, -0.5])
+    except ContactError:
+        return
+    _check(points, pair, 2, "left")
+
+
+# ------------------------------------------------------------------ known failures (reported)
+# Found by this sweep in modules this helper does not own (contact/dist.py, the backends); strict,
+# so that the fix turns them into failures to remove from here.
+
+
+@pytest.mark.xfail(strict=True, raises=RuntimeWarning,
+                   reason="dist.py eq (26): the slope's denominator is 0 at some grid points for yaw >= 0.4 rad "
+                          "(divide-by-zero warning; the points returned are finite and equal DIFF's)")
+def test_dist_at_a_large_yaw_computes_without_floating_point_warnings(pair):
+    _check(backend_for("DIST", pair).find([0.0], [0.5], [0.0]), pair, 1, "left")
+
+
+@pytest.mark.xfail(strict=True, raises=(AssertionError, RuntimeWarning),
+                   reason="a wheelset turned by more than 90 deg puts the left wheel over the right rail: the "
+                          "backends return points at rail_y < 0 for side='left' instead of no contact or an error "
+                          "(DIST also warns, as above)")
+@pytest.mark.parametrize("method", BACKENDS)
+def test_a_wheelset_turned_around_has_no_point_on_the_other_rail(pair, method):
+    _check(backend_for(method, pair).find([0.0], [3.0], [0.0]), pair, 1, "left")
