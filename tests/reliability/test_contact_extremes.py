@@ -116,10 +116,13 @@ def test_dist_at_a_large_yaw_computes_without_floating_point_warnings(pair):
     _check(backend_for("DIST", pair).find([0.0], [0.5], [0.0]), pair, 1, "left")
 
 
-@pytest.mark.xfail(strict=True, raises=(AssertionError, RuntimeWarning),
-                   reason="a wheelset turned by more than 90 deg puts the left wheel over the right rail: the "
-                          "backends return points at rail_y < 0 for side='left' instead of no contact or an error "
-                          "(DIST also warns, as above)")
-@pytest.mark.parametrize("method", BACKENDS)
+_TURNED_AROUND = pytest.mark.xfail(
+    strict=True, raises=AssertionError,
+    reason="a wheelset turned by more than 90 deg puts the left wheel over the right rail: the backend returns "
+           "points at rail_y < 0 for side='left' instead of no contact or an error")
+
+
+@pytest.mark.parametrize("method", [pytest.param(m, marks=_TURNED_AROUND) if m in ("COMPASS", "DIFF", "GRID", "SIMPLEX")
+                                    else m for m in BACKENDS])
 def test_a_wheelset_turned_around_has_no_point_on_the_other_rail(pair, method):
     _check(backend_for(method, pair).find([0.0], [3.0], [0.0]), pair, 1, "left")
