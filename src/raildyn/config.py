@@ -47,8 +47,10 @@ class Problems:
         self.lines: list[str] = []
 
     def add(self, key: str, message: str) -> None:
-        """Record one problem at ``key`` (a dotted path such as ``segments[1].radius``)."""
-        self.lines.append(f"{self.source}: {key}: {message}" if key else f"{self.source}: {message}")
+        """Record one problem at ``key`` (a dotted path such as ``segments[1].radius``); control
+        characters (a file name from the YAML may hold any) are escaped to keep it on one line."""
+        line = f"{self.source}: {key}: {message}" if key else f"{self.source}: {message}"
+        self.lines.append("".join(c if c.isprintable() else repr(c)[1:-1] for c in line))
 
     def raise_if_any(self) -> None:
         """Raise one :class:`ScenarioError` listing every recorded problem, one per line."""

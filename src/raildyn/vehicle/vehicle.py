@@ -564,7 +564,8 @@ def _assemble_bodies(problems: Problems, direct: dict[str, _BodySpec], instances
 
 def _check_between(problems: Problems, spec: _ElementSpec, bodies: dict[str, _BodySpec]) -> None:
     """Unknown body names in ``between``, and the order [upper, lower]."""
-    if spec.between is None:
+    if spec.between is None or not bodies:  # no bodies: that problem is reported already
+        spec.complete = spec.complete and bool(bodies)
         return
     key = f"{spec.key}.between"
     known = True

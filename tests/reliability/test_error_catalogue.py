@@ -1,0 +1,356 @@
+"""docs/errors.md is true: every message family it lists is really produced, and every message
+provoked here is listed.
+
+Each table row of the catalogue starts with a message pattern in backticks, ``<...>`` standing
+for the varying parts. The cases below provoke raildyn's errors -- bad files through the public
+loaders, bad options through the CLI, runs that stop early -- and collect the messages (one per
+line; the CLI's ``raildyn: error: `` prefix removed, a stopped run's message prefixed by
+``run stopped: `` as the CLI prints it). Each pattern must match at least one of them, and each
+of them at least one pattern.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+import raildyn
+from raildyn.cli import main
+from raildyn.errors import RaildynError
+
+ROOT = Path(__file__).resolve().parents[2]
+CATALOGUE = ROOT / "docs" / "errors.md"
+WHEELSET = yaml.safe_load((ROOT / "vehicles" / "single_wheelset.yaml").read_text(encoding="utf-8"))
+
+
+def catalogue_patterns() -> list[tuple[str, re.Pattern]]:
+    """(pattern text, regex) of every table row whose first cell is a backticked message."""
+    rows = []
+    for line in CATALOGUE.read_text(encoding="utf-8").splitlines():
+        match = re.match(r"^\| `(.+?)` \|", line)
+        if match:
+            text = match.group(1)
+            parts = re.split(r"<[^<>]+>", text)
+            rows.append((text, re.compile(".+?".join(re.escape(part) for part in parts))))
+    return rows
+
+
+class Collector:
+    """Provokes errors and keeps their messages, one entry per line."""
+
+    def __init__(self, folder: Path, capsys):
+        self.folder, self.capsys, self.messages, self.count = folder, capsys, [], 0
+
+    def path(self, text: str | bytes, folder: str = "", suffix: str = ".yaml") -> Path:
+        self.count += 1
+        where = self.folder / folder
+        where.mkdir(parents=True, exist_ok=True)
+        path = where / f"case_{self.count}{suffix}"
+        path.write_bytes(text if isinstance(text, bytes) else text.encode("utf-8"))
+        return path
+
+    def error(self, function, *args, **kwargs) -> None:
+        try:
+            function(*args, **kwargs)
+        except RaildynError as exc:
+            self.messages += str(exc).splitlines()
+        else:
+            raise AssertionError(f"{function.__name__}{args}: no error")
+
+    def track(self, text: str):
+        self.error(raildyn.Track.from_yaml, self.path(text, "tracks"))
+
+    def vehicle(self, change):
+        data = copy.deepcopy(WHEELSET)
+        change(data)
+        self.error(raildyn.Vehicle.from_yaml, self.path(yaml.safe_dump(data, allow_unicode=True), "vehicles"))
+
+    def scenario(self, text: str, vehicle: Path = ROOT / "vehicles" / "single_wheelset.yaml") -> Path:
+        head = f"vehicle: {vehicle}\ntrack: {ROOT / 'tracks' / 'straight_1km.yaml'}\n"
+        return self.path(head + text, "scenarios")
+
+    def bad_scenario(self, text: str, vehicle: Path = ROOT / "vehicles" / "single_wheelset.yaml"):
+        self.error(raildyn.load_scenario, self.scenario(text, vehicle))
+
+    def cli(self, *argv, status: int = 2) -> None:
+        assert main([str(a) for a in argv]) == status, argv
+        for line in self.capsys.readouterr().err.strip().splitlines():
+            self.messages.append(line.removeprefix("raildyn: error: ").removeprefix("raildyn: "))
+
+
+TINY = "speed: 10 m/s\nrun: {duration: 0.02 s}\nsolver: {output_step: 5 ms}\n"
+
+
+def _file_errors(c: Collector):
+    from raildyn.config import load_yaml
+
+    c.folder.mkdir(parents=True, exist_ok=True)
+    c.error(load_yaml, c.folder / "nowhere.yaml")
+    c.error(load_yaml, c.folder / ("x" * 300 + ".yaml"))
+    c.error(load_yaml, c.path("a: [1, 2\nb: 3\n"))
+    c.error(load_yaml, c.path(b"\xff\xfe\x00\x01"))
+
+
+def _track_errors(c: Collector):
+    straight = "  - {type: straight, length: 50 m}\n"
+    c.track("gauge: 1435 mm\n")                                             # segments missing
+    c.track("segments:\n  - {type: straight, length: }\n")                  # has no value
+    c.track("gague: 1435 mm\nsegments:\n" + straight)                       # unknown key
+    c.track("segments: straight\n")                                         # not a list
+    c.track("segments:\n  - straight\n")                                    # not a mapping
+    c.track("segments:\n  - {type: strait, length: 5 m}\n")                 # not an allowed value
+    c.track("name: 5\nsegments:\n" + straight)                              # not a string
+    c.track("segments:\n  - {type: curve, length: 5 m, radius: -190 m, hand: left}\n")  # positive
+    c.track("gauge: abc\nsegments:\n" + straight)                           # not a quantity
+    c.track("gauge: 5 kg\nsegments:\n" + straight)                          # unit
+    c.track("gauge: .nan\nsegments:\n" + straight)                          # not finite
+    c.track("laying_angle: 5 mm\nsegments:\n" + straight)
+    c.track("segments: []\n")
+    c.track("segments:\n  -\n" + straight)
+    curve = "  - {{type: curve, length: 30 m, radius: 190 m, hand: right, cant: {}}}\n"
+    for cant in ("5 kg", "0.1", "1600 mm", "95 deg"):
+        c.track("segments:\n" + curve.format(cant))
+    c.track("segments:\n  - {type: straight, length: 50 m, cant: 50 mm}\n")
+    c.track("segments:\n" + straight + "  - {type: clothoid, length: 5 m}\n  - {type: clothoid, length: 5 m}\n" + straight)
+    c.track("segments:\n  - {type: straight, length: 2000 km}\n")
+    c.track("rail: XYZ60\nsegments:\n" + straight)
+    c.track("rail: missing_rail.csv\nsegments:\n" + straight)
+
+
+def _vehicle_errors(c: Collector):
+    bodies, elements = "bodies", "elements"
+    frame, wheelset = ("bodies", "frame"), ("bodies", "wheelset_1")
+    bushing = {"type": "bushing", "name": "extra", "between": ["frame", "wheelset_1"], "x": "0 m",
+               "height": "0.46 m", "stiffness": ["1 kN/m", "1 kN/m", "1 kN/m"]}
+    stop = {"type": "bump_stop", "name": "stop", "between": ["frame", "wheelset_1"], "x": "0 m", "height": "0.46 m",
+            "direction": "y", "table": [["25 mm", "0 N"], ["30 mm", "600 N"], ["35 mm", "1760 N"]]}
+
+    def set_(path, value):
+        def change(data):
+            target = data
+            for key in path[:-1]:
+                target = target[key]
+            target[path[-1]] = value
+        return change
+
+    def add_element(**changes):
+        base = stop if changes.pop("stop", False) else bushing
+        return lambda data: data[elements].append({**copy.deepcopy(base), **changes})
+
+    c.vehicle(set_((bodies,), {}))
+    c.vehicle(set_(wheelset + ("kind",), "bogie"))                          # no wheelset; radius on a bogie
+    c.vehicle(set_(frame + ("inertia",), ["1 kg m^2", "2 kg m^2"]))
+    c.vehicle(set_(frame + ("inertia",), ["1 kg m^2", "1 kg m^2", "5 kg m^2"]))
+    c.vehicle(set_(frame + ("stiffness",), 5))                              # unknown key
+    c.vehicle(set_(frame + ("mass",), "-5 kg"))                             # positive
+    c.vehicle(set_(wheelset + ("height",), "0.5 m"))
+
+    def renumber(data):
+        data[bodies]["wheelset_2"] = data[bodies].pop("wheelset_1")
+        data[elements][0]["between"] = ["frame", "wheelset_2"]
+    c.vehicle(renumber)
+
+    def second_wheelset(data):
+        data[bodies]["wheelset_2"] = copy.deepcopy(data[bodies]["wheelset_1"])
+    c.vehicle(second_wheelset)
+
+    def duplicate_body(data):
+        data["templates"] = {"group": {"bodies": {"extra": copy.deepcopy(data[bodies]["frame"])}}}
+        data[bodies]["a"] = {"template": "group"}
+        data[bodies]["a_extra"] = copy.deepcopy(data[bodies]["frame"])
+    c.vehicle(duplicate_body)
+
+    def nested_template(data):
+        data["templates"] = {"group": {"bodies": {"inner": {"template": "group"}, "extra": copy.deepcopy(data[bodies]["frame"])}}}
+        data[bodies]["a"] = {"template": "group"}
+    c.vehicle(nested_template)
+    c.vehicle(set_(("templates",), {"group": {"bodies": {}}}))
+    c.vehicle(add_element(between="frame"))
+    c.vehicle(add_element(between=["frame", "frame"]))
+    c.vehicle(add_element(between=["frame", "wheelset_7"]))
+    c.vehicle(add_element(between=["wheelset_1", "frame"]))
+    c.vehicle(add_element(stiffness=[0, 0, 0]))
+    c.vehicle(add_element(damping=["-1 kN s/m", 0, 0]))                     # zero or positive
+    c.vehicle(add_element(mirror="yes"))
+    c.vehicle(add_element(y="±0 m"))
+    c.vehicle(add_element(name="suspension", y="±1.0 m"))                   # name used twice
+    c.vehicle(add_element(stop=True, table=[["25 mm"], ["30 mm", "600 N"]]))
+    c.vehicle(add_element(stop=True, table=[["25 mm", "0 N"], ["20 mm", "600 N"]]))
+    c.vehicle(add_element(stop=True, table=[["25 mm", "0 N"], ["30 mm", "600 N"], ["35 mm", "500 N"]]))
+    c.vehicle(add_element(stop=True, table=[["25 mm", "10 N"], ["30 mm", "600 N"]]))
+    c.vehicle(add_element(stop=True, free_play="20 mm"))
+
+
+def _scenario_errors(c: Collector):
+    c.error(raildyn.load_scenario, c.path(f"vehicle: missing.yaml\ntrack: {ROOT / 'tracks' / 'straight_1km.yaml'}\n"
+                                          + TINY, "scenarios"))
+    c.bad_scenario("speed: 10 m/s\nrun: {}\n")
+    c.bad_scenario("speed: 10 m/s\nrun: {duration: 1 s, distance: 10 m}\n")
+    c.bad_scenario("speed: 0 m/s\nrun: {distance: 10 m}\n")
+    c.bad_scenario("speed: 10 m/s\nrun: {duration: 0.000001 s}\n")
+    c.bad_scenario("speed: 10 m/s\nrun: {duration: 1 s, start: somewhere}\n")
+    c.bad_scenario(TINY + "contact: {normal_damping: 1 s/m}\n")
+    c.bad_scenario(TINY + "contact: {wheel: XYZ}\n")
+    c.bad_scenario(TINY + "contact: {friction: 2}\n")                            # must lie in
+    c.bad_scenario(TINY + "contact: {friction: 1/0}\n")                          # divides by zero
+    vehicle = copy.deepcopy(WHEELSET)
+    vehicle["bodies"]["wheelset_2"] = {**copy.deepcopy(vehicle["bodies"]["wheelset_1"]), "x": "-2 m",
+                                       "radius": "0.45 m", "height": "0.45 m"}
+    path = c.path(yaml.safe_dump(vehicle, allow_unicode=True), "vehicles")
+    c.bad_scenario(TINY, vehicle=path)
+
+
+def _cli_errors(c: Collector, tmp: Path):
+    scenario = c.scenario(TINY)
+    c.cli("run", scenario, "--duration", "0 s")
+    c.cli("run", scenario, "--duration", "0.000001 s")
+    c.cli("run", scenario, "--duration", "5 kg")
+    used = tmp / "used"
+    used.mkdir()
+    (used / "something.txt").write_text("x", encoding="utf-8")
+    c.cli("run", scenario, "--out", used)
+    c.cli("run", scenario, "--creep", "polack", "--out", tmp / "creep")
+    figure = tmp / "exists.png"
+    figure.write_bytes(b"")
+    c.cli("contact", "conicity", "--out", figure)
+    c.cli("plot", used)
+    c.cli("compare", used)
+    c.cli("contact", "points", "--method", "DIF")
+    c.cli("contact", "points", "--side", "middle")
+    c.cli("contact", "points", "--laying-angle", "1/2")
+
+
+def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
+    from raildyn.dynamics import VehicleModel
+    from raildyn.errors import ContactError
+    from raildyn.simulation import DerailmentSettings, Integration, SolverSettings
+
+    def run(extra: str = "", success: bool = False):
+        results = raildyn.Simulation(raildyn.load_scenario(c.scenario(TINY + extra))).run()
+        assert results.success == success
+        if not success:
+            c.messages.append(f"run stopped: {results.message}")
+        return results
+
+    run("derailment: {flange_margin: 100 mm}\n")                             # every contact is "near the flange tip"
+    c.messages.append("run stopped: " + raildyn.Simulation(raildyn.load_scenario(c.scenario(
+        "speed: 10 m/s\nrun: {duration: 0.02 s, initial_lateral_displacement: -30 mm}\n"))).run().message)
+    into_the_run = run(success=True).metadata["rhs_evaluations"] - 3  # the last calls: integration, not equilibrium
+
+    original = VehicleModel.accelerations
+
+    def after(evaluations: int, exception):
+        def accelerations(self, t, state, record=None):
+            if self.evaluations >= evaluations:
+                raise exception
+            return original(self, t, state, record)
+        return accelerations
+
+    with monkeypatch.context() as patch:
+        patch.setattr(VehicleModel, "accelerations", after(into_the_run, KeyboardInterrupt()))
+        run()
+        patch.setattr(VehicleModel, "accelerations", after(into_the_run, ContactError("no root of eq (47)")))
+        run()
+
+    import scipy.integrate
+
+    def failing_step(self):
+        return False, "step size below the minimum"
+
+    def non_finite_step(self):
+        self.y = np.full_like(self.y, np.nan)
+        self.t = self.t + 1e-5
+        return True, None
+
+    for step in (failing_step, non_finite_step):
+        with monkeypatch.context() as patch:
+            patch.setattr(scipy.integrate.BDF, "_step_impl", step)
+            run()
+
+    # a wheel without contact: the check of one sample whose contact record is empty
+    from raildyn.dynamics import Assembly, WheelRailSettings
+
+    scenario = raildyn.load_scenario(c.scenario(TINY))
+    model = VehicleModel(Assembly.from_vehicle(scenario.vehicle), scenario.track,
+                         WheelRailSettings(pair=scenario.pair), scenario.speed, scenario.start)
+    check = Integration(model, SolverSettings(), DerailmentSettings())
+    empty = {"wheelset": np.zeros(0, int), "right": np.zeros(0, bool), "normal_force": np.zeros(0),
+             "wheel": np.zeros((0, 3))}
+    try:
+        check.check(0.5, empty, 0.1)
+    except RaildynError as exc:
+        c.messages.append(f"run stopped: {exc}")
+
+
+def _contact_errors(c: Collector):
+    from raildyn.contact import WheelRailPair, get_backend
+    from raildyn.contact.creep import get_creep_model
+
+    pair = WheelRailPair()
+    backend = get_backend("DIFF")(pair)
+    c.error(backend.find, [0.0, np.nan], 0.0, 0.0)
+    c.error(backend.find, [0.0, 1e-3], [0.0, 0.0, 0.0], 0.0)
+    c.error(get_backend("GRID"), pair, step=1e-3)
+    c.error(get_creep_model, "polach", speed=3)
+    c.error(raildyn.Simulation, "scenario.yaml")
+
+
+@pytest.fixture(scope="module")
+def messages(tmp_path_factory):
+    # module scope: the provocations run once for both tests
+    tmp = tmp_path_factory.mktemp("errors")
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        capture = _Capture(monkeypatch)
+        collector = Collector(tmp / "files", capture)
+        _file_errors(collector)
+        _track_errors(collector)
+        _vehicle_errors(collector)
+        _scenario_errors(collector)
+        _cli_errors(collector, tmp)
+        _stopped_runs(collector, tmp, monkeypatch)
+        _contact_errors(collector)
+    return collector.messages
+
+
+class _Capture:
+    """capsys for a module-scoped fixture: stderr of the CLI through a patched sys.stderr."""
+
+    def __init__(self, monkeypatch):
+        import io
+        import sys
+
+        self.buffer = io.StringIO()
+        monkeypatch.setattr(sys, "stderr", self.buffer)
+        monkeypatch.setattr(sys, "stdout", io.StringIO())
+
+    def readouterr(self):
+        class Captured:
+            pass
+
+        captured = Captured()
+        captured.err = self.buffer.getvalue()
+        self.buffer.seek(0)
+        self.buffer.truncate()
+        return captured
+
+
+PATTERNS = catalogue_patterns()
+
+
+def test_the_catalogue_lists_messages_in_every_section():
+    assert len(PATTERNS) > 80
+
+
+@pytest.mark.parametrize("text, pattern", PATTERNS, ids=[text[:60] for text, _ in PATTERNS])
+def test_every_catalogued_message_is_produced(messages, text, pattern):
+    assert any(pattern.search(message) for message in messages), f"never produced: {text}"
+
+
+def test_every_provoked_message_is_catalogued(messages):
+    missing = [m for m in messages if not any(p.search(m) for _, p in PATTERNS)]
+    assert not missing, "not in docs/errors.md:\n" + "\n".join(missing)
