@@ -1,4 +1,5 @@
-"""The commands, code and YAML examples of docs/user_guide.md (and the README) work as written.
+"""The commands, code and YAML examples of docs/user_guide.md, docs/gallery.md and the README work
+as written.
 
 Markers (documented at the top of the guide): a ```console block holds commands on lines
 starting with ``$ `` (the other lines are example output, not compared); a
@@ -9,10 +10,11 @@ executed; every ```yaml block of the guide must load. README ```bash lines start
 ``raildyn`` are parsed (with ``[...]`` optional parts dropped), so that the README cannot drift
 from the command line.
 
-The commands run in order, in one working folder holding a copy of scenarios/, tracks/ and
-vehicles/ (so results/ and figures land there), through ``raildyn.cli.main`` in this process --
-one interpreter start per command would cost more than the commands. One test starts the real
-entry points as subprocesses.
+The commands run in order, in one working folder holding a copy of scenarios/, tracks/,
+vehicles/ and examples/ (so results/ and figures land there): ``raildyn ...`` through
+``raildyn.cli.main`` in this process -- one interpreter start per command would cost more than
+the commands -- and ``python <script> ...`` as a subprocess. One test starts the real entry
+points as subprocesses.
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from raildyn.cli import build_parser, main
 
 ROOT = Path(__file__).resolve().parents[1]
 GUIDE = ROOT / "docs" / "user_guide.md"
+GALLERY = ROOT / "docs" / "gallery.md"
 README = ROOT / "README.md"
 
 _FENCE = re.compile(r"^```(\w*)\s*$")
@@ -79,7 +82,7 @@ def _argv(command: str) -> list[str]:
 
 
 def _console(marker: str):
-    return [(f"{b.source}:{b.line}: {c}", c) for path in (GUIDE, README) for b in blocks(path)
+    return [(f"{b.source}:{b.line}: {c}", c) for path in (GUIDE, GALLERY, README) for b in blocks(path)
             if b.language == "console" and b.marker == marker for c in commands(b)]
 
 
@@ -95,7 +98,7 @@ def test_the_guide_has_runnable_and_help_only_commands_and_yaml_examples():
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     folder = tmp_path_factory.mktemp("guide")
-    for name in ("scenarios", "tracks", "vehicles"):
+    for name in ("scenarios", "tracks", "vehicles", "examples"):
         shutil.copytree(ROOT / name, folder / name)
     with pytest.MonkeyPatch.context() as patch:
         patch.chdir(folder)
@@ -104,10 +107,20 @@ def workdir(tmp_path_factory):
 
 @pytest.mark.parametrize("where, command", RUNNABLE, ids=[where for where, _ in RUNNABLE])
 def test_a_documented_command_runs(workdir, capsys, where, command):
-    status = main(_argv(command))
-    captured = capsys.readouterr()
-    assert status == 0, f"{where} exited {status}: {captured.err}"
-    assert "Traceback" not in captured.err
+    if command.startswith("python "):
+        done = subprocess.run([sys.executable, *shlex.split(command)[1:]], capture_output=True, text=True,
+                              env=_environment(), cwd=workdir, timeout=600)
+        status, err = done.returncode, done.stderr
+    else:
+        status = main(_argv(command))
+        err = capsys.readouterr().err
+    assert status == 0, f"{where} exited {status}: {err}"
+    assert "Traceback" not in err
+
+
+def _environment() -> dict:
+    """This process's environment with the package sources of this checkout first on the path."""
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
 
 
 def _parse(argv: list[str]):
@@ -177,6 +190,5 @@ def test_the_entry_points_start(entry):
         if script is None:
             pytest.skip("the raildyn console script is not on PATH (raildyn not installed)")
         argv = [script, "--help"]
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")])}
-    done = subprocess.run(argv, capture_output=True, text=True, env=env, timeout=120)
+    done = subprocess.run(argv, capture_output=True, text=True, env=_environment(), timeout=120)
     assert done.returncode == 0 and "usage: raildyn" in done.stdout

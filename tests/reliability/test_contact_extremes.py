@@ -20,7 +20,7 @@ from raildyn.contact import WheelRailPair, backend_for, backend_names
 from raildyn.errors import ContactError
 
 BACKENDS = backend_names()
-#: yaw range of the fuzzing [rad]: six times Table 9's; beyond it see the known failures at the end
+#: yaw range of the fuzzing [rad]: 30 times Table 9's (0 .. 0.01 rad); beyond it see the known failures at the end
 MAX_YAW = 0.3
 FIELDS = ("wheel", "rail", "penetration", "contact_angle", "rolling_radius", "normal", "wheel_curvature",
           "rail_curvature")
