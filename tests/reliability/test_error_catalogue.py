@@ -120,6 +120,7 @@ def _track_errors(c: Collector):
     c.track("segments:\n  - {type: straight, length: 2000 km}\n")
     c.track("rail: XYZ60\nsegments:\n" + straight)
     c.track("rail: missing_rail.csv\nsegments:\n" + straight)
+    c.track("rail: " + "x" * 300 + ".csv\nsegments:\n" + straight)
 
 
 def _vehicle_errors(c: Collector):
@@ -189,6 +190,9 @@ def _vehicle_errors(c: Collector):
 def _scenario_errors(c: Collector):
     c.error(raildyn.load_scenario, c.path(f"vehicle: missing.yaml\ntrack: {ROOT / 'tracks' / 'straight_1km.yaml'}\n"
                                           + TINY, "scenarios"))
+    c.error(raildyn.load_scenario, c.path(f"vehicle: {'x' * 300}.yaml\ntrack: {ROOT / 'tracks' / 'straight_1km.yaml'}\n"
+                                          + TINY, "scenarios"))
+    c.bad_scenario(TINY + "contact: {wheel: " + "x" * 300 + ".csv}\n")
     c.bad_scenario("speed: 10 m/s\nrun: {}\n")
     c.bad_scenario("speed: 10 m/s\nrun: {duration: 1 s, distance: 10 m}\n")
     c.bad_scenario("speed: 0 m/s\nrun: {distance: 10 m}\n")
@@ -240,21 +244,22 @@ def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
     run("derailment: {flange_margin: 100 mm}\n")                             # every contact is "near the flange tip"
     c.messages.append("run stopped: " + raildyn.Simulation(raildyn.load_scenario(c.scenario(
         "speed: 10 m/s\nrun: {duration: 0.02 s, initial_lateral_displacement: -30 mm}\n"))).run().message)
-    into_the_run = run(success=True).metadata["rhs_evaluations"] - 3  # the last calls: integration, not equilibrium
 
     original = VehicleModel.accelerations
 
-    def after(evaluations: int, exception):
+    def after(time: float, exception):
+        """accelerations raising ``exception`` beyond ``time`` [s]: during the integration (the
+        static equilibrium is solved at t = 0)."""
         def accelerations(self, t, state, record=None):
-            if self.evaluations >= evaluations:
+            if t > time:
                 raise exception
             return original(self, t, state, record)
         return accelerations
 
     with monkeypatch.context() as patch:
-        patch.setattr(VehicleModel, "accelerations", after(into_the_run, KeyboardInterrupt()))
+        patch.setattr(VehicleModel, "accelerations", after(0.01, KeyboardInterrupt()))
         run()
-        patch.setattr(VehicleModel, "accelerations", after(into_the_run, ContactError("no root of eq (47)")))
+        patch.setattr(VehicleModel, "accelerations", after(0.01, ContactError("no root of eq (47)")))
         run()
 
     import scipy.integrate

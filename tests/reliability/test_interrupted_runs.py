@@ -2,9 +2,10 @@
 success False and a message saying where the run was interrupted.
 
 The interruption is a KeyboardInterrupt raised from the progress callback, or from the model's
-right-hand side after a number of evaluations (the integrator's own calls, as a real Ctrl-C
-would land). A run interrupted before its first step (during the static equilibrium) has nothing
-to keep: Simulation.run re-raises, removes the folder it made, and the CLI exits 130.
+right-hand side once the integrator asks for a time beyond a given one (as a real Ctrl-C would
+land, inside the integration). A run interrupted before its first step (during the static
+equilibrium) has nothing to keep: Simulation.run re-raises, removes the folder it made, and the
+CLI exits 130.
 """
 
 from __future__ import annotations
@@ -60,35 +61,36 @@ def test_an_interrupt_from_the_progress_callback_keeps_the_samples_so_far(scenar
     assert results["time [s]"].size == 4
 
 
-def _interrupt_after(monkeypatch, evaluations: int):
-    """Make VehicleModel.accelerations raise KeyboardInterrupt from its ``evaluations``-th call on."""
+def _interrupt_after(monkeypatch, time: float):
+    """Make VehicleModel.accelerations raise KeyboardInterrupt when called beyond ``time`` [s]
+    (the static equilibrium is solved at t = 0, so ``time`` >= 0 lands in the integration)."""
     original = VehicleModel.accelerations
 
     def accelerations(self, t, state, record=None):
-        if self.evaluations >= evaluations:
+        if t > time:
             raise KeyboardInterrupt
         return original(self, t, state, record)
 
     monkeypatch.setattr(VehicleModel, "accelerations", accelerations)
 
 
-def _evaluations_of_a_full_run(scenario_file):
-    results = Simulation(load_scenario(scenario_file)).run()
-    assert results.success
-    return results.metadata["rhs_evaluations"]
+def _interrupt_at_once(monkeypatch):
+    """Make VehicleModel.accelerations raise KeyboardInterrupt at its first call (static equilibrium)."""
+    def accelerations(self, t, state, record=None):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(VehicleModel, "accelerations", accelerations)
 
 
 def test_an_interrupt_in_the_right_hand_side_keeps_the_samples_so_far(scenario_file, tmp_path, monkeypatch):
-    total = _evaluations_of_a_full_run(scenario_file)
-    _interrupt_after(monkeypatch, int(0.7 * total))  # well into the integration
+    _interrupt_after(monkeypatch, 0.6 * DURATION)
     folder = tmp_path / "out"
     results = Simulation(load_scenario(scenario_file)).run(out=folder)
     _assert_partial(results, folder)
 
 
 def test_the_cli_reports_an_interrupted_run_and_keeps_its_folder(scenario_file, tmp_path, monkeypatch, capsys):
-    total = _evaluations_of_a_full_run(scenario_file)
-    _interrupt_after(monkeypatch, int(0.7 * total))
+    _interrupt_after(monkeypatch, 0.6 * DURATION)
     folder = tmp_path / "cli"
     assert main(["run", str(scenario_file), "--out", str(folder), "--no-progress"]) == 1
     err = capsys.readouterr().err.strip().splitlines()
@@ -98,7 +100,7 @@ def test_the_cli_reports_an_interrupted_run_and_keeps_its_folder(scenario_file, 
 
 def test_an_interrupt_before_the_first_step_leaves_no_folder_and_exits_130(scenario_file, tmp_path, monkeypatch,
                                                                            capsys):
-    _interrupt_after(monkeypatch, 1)  # during the static equilibrium
+    _interrupt_at_once(monkeypatch)
     folder = tmp_path / "early"
     with pytest.raises(KeyboardInterrupt):
         Simulation(load_scenario(scenario_file)).run(out=folder)

@@ -254,9 +254,9 @@ def _load_rail(spec, where: str):
 
     try:
         return load_rail(spec, where)
-    except (OSError, ValueError) as exc:  # a file name too long or with a NUL character (not a ScenarioError)
-        if isinstance(exc, ScenarioError):
-            raise
+    except ScenarioError:
+        raise
+    except (OSError, ValueError) as exc:  # a file name too long or with a NUL character
         raise ScenarioError(f"{where}: {str(spec)!r} is not a usable profile file name ({exc})") from None
 
 
