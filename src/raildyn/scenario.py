@@ -193,10 +193,10 @@ def _read_file(top: Section, key: str, loader) -> tuple[Path | None, Any]:
     if spec is None:
         return None, None
     base = Path(problems.source).parent
-    path = _display(base / Path(spec).expanduser())
     try:
+        path = _display(base / Path(spec).expanduser())
         found = path.is_file()
-    except (OSError, ValueError) as exc:  # a name too long, or with a NUL character
+    except (OSError, ValueError, RuntimeError) as exc:  # too long, a NUL character, ~user unknown
         problems.add(key, f"{spec!r} is not a usable file name ({exc})")
         return None, None
     if not found:
