@@ -36,7 +36,7 @@ def load_yaml(path: str | Path) -> Any:
         line = f":{mark.line + 1}" if mark is not None else ""
         raise ScenarioError(f"{path}{line}: YAML syntax error: {exc.problem}") from None
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"{path}: not a readable YAML file ({exc})") from None
+        raise ScenarioError(f"{path}: not a readable YAML file ({' '.join(str(exc).split())})") from None
 
 
 class Problems:

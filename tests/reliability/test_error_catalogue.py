@@ -201,6 +201,8 @@ def _scenario_errors(c: Collector):
     c.bad_scenario(TINY + "contact: {normal_damping: 1 m/s}\n")                 # not a known unit
     c.bad_scenario(TINY + "contact: {wheelset_spin: frozen}\n")                 # not one of
     c.bad_scenario(TINY + "contact: {wheel: XYZ}\n")
+    c.bad_scenario(TINY + 'name: "a/b"\n')
+    c.bad_scenario(TINY + 'description: "a\\x07"\n')
     c.bad_scenario(TINY + "contact: {friction: 2}\n")                            # must lie in
     c.bad_scenario(TINY + "contact: {friction: 1/0}\n")                          # divides by zero
     vehicle = copy.deepcopy(WHEELSET)
