@@ -169,6 +169,9 @@ def _nn_train(args: argparse.Namespace) -> int:
 
     pair = _pair(args)
     out = Path(args.out) if args.out else default_weights(pair)
+    if out.exists() and not args.overwrite:
+        raise OptionError(f"--out: {out} exists (the shipped weights if --out is not given); "
+                          f"name a new file or add --overwrite")
     model, report = train_model(pair, _hidden_sizes(args.hidden), args.samples, args.seed,
                                 progress=lambda line: print(line, flush=True),
                                 data_progress=_progress("DIFF over the Table 3 grid"))
@@ -349,6 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
     nn_train = nn.add_parser("train", help="train the NN networks on DIFF over the Table 3 grid (section 4)")
     pair_options(nn_train)
     nn_train.add_argument("--out", help="weights file (default: the shipped file of the laying angle)")
+    nn_train.add_argument("--overwrite", action="store_true", help="replace an existing weights file")
     nn_train.add_argument("--hidden", default="1:90,2:50,3:40",
                           help="hidden neurons: N for every network or k:N,... per network (default 1:90,2:50,3:40)")
     nn_train.add_argument("--samples", type=int, default=30000, help="training configurations per network")

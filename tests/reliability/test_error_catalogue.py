@@ -230,6 +230,7 @@ def _cli_errors(c: Collector, tmp: Path):
     c.cli("contact", "points", "--method", "DIF")
     c.cli("contact", "points", "--side", "middle")
     c.cli("contact", "points", "--laying-angle", "1/2")
+    c.cli("nn", "train", "--laying-angle", "1/40")                           # the shipped weights exist
 
 
 def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
