@@ -6,11 +6,17 @@ polynomials (C2 inside a section; error of order step^6 f^(6)); :meth:`HermiteTa
 f' alone, for the inner loop of DIFF, which needs nothing else.
 
 The nodes are laid out section by section: no cell straddles a join of the profile's sections,
-and the node on a join takes the one-sided values of the section it closes, so jumps of f' or f''
-at joins are kept exactly as the sections have them. Cells where a polynomial still misses the
-exact function at the cell's quarter points by more than 1e-12 m in f, 1e-9 (1 + |f'|) in f' or
-1e-4 (1 + |f''|) in f'' -- where the profile turns steeply, e.g. into a flank or to a vertical
-flange back -- are evaluated by the exact function instead, so speed is not bought with accuracy.
+and the node on a join takes the one-sided values of the section it closes or opens, so jumps of
+f' or f'' at joins are kept exactly as the sections have them. These values are taken 10 nm inside
+the section and carried to the join by a second-order Taylor step (error 5e-17 m^2 f'''): the
+profiles' sections do not meet exactly (UIC60's arcs leave 84 nm steps in w), so an exact
+function that inverts a coordinate change (the rail's b(y_r)) is meaningless within a few nm
+of a join. Runs of cells whose polynomial misses f' (below) are laid out again as sections of
+cells 8 times narrower (the rail's gauge corner, where |b'| rises to 40, and its field-side
+end). Cells where a polynomial still misses the exact function at the cell's quarter points by
+more than 1e-12 m in f, 1e-9 (1 + |f'|) in f' or 1e-4 (1 + |f''|) in f'' -- where the profile
+turns steeply, e.g. into a flank or to a vertical flange back -- are evaluated by the exact
+function instead, so speed is not bought with accuracy.
 """
 
 from __future__ import annotations
@@ -19,9 +25,12 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-#: [m] how far inside a section its end node is evaluated, so that it gets that section's
-#: one-sided values even after the caller's change of coordinates rounds it
-_ONE_SIDED = 1e-12
+#: [m] how far inside a section the values of its end nodes are evaluated (then Taylor-carried to
+#: the join), so that they are that section's one-sided values even where the caller's change of
+#: coordinates is ill-defined next to the join
+_ONE_SIDED = 1e-8
+#: how many times smaller the cells of a steep turn are
+_REFINE = 8
 
 ExactFunction = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 
@@ -34,8 +43,26 @@ class HermiteTable:
         joins = np.asarray(joins, dtype=float)
         self.exact = exact
         self.lo, self.hi = joins[0], joins[-1]
+        self._build(joins, np.full(joins.size - 1, step), np.ones(joins.size, dtype=bool))
+        # runs of cells whose f' misses (steep turns) become sections of cells _REFINE times smaller
+        edges, steps, true_join = [joins[0]], [], [True]
+        for k in range(joins.size - 1):
+            first = self._section_offset[k]
+            missed = self._exact_slope_cells[first:first + self._section_cells[k]]
+            runs = [0, *np.nonzero(missed[1:] != missed[:-1])[0] + 1, missed.size]
+            for i0, i1 in zip(runs[:-1], runs[1:]):
+                edges.append(joins[k + 1] if i1 == missed.size else joins[k] + i1 * self._section_step[k])
+                steps.append(step / _REFINE if missed[i0] else step)
+                true_join.append(i1 == missed.size)
+        if len(edges) > joins.size:
+            self._build(np.asarray(edges), np.asarray(steps), np.asarray(true_join))
+
+    def _build(self, joins: np.ndarray, steps: np.ndarray, true_join: np.ndarray) -> None:
+        """Lay out sections [joins[k], joins[k+1]] of cells at most steps[k] [m] wide; nodes on a
+        ``true_join`` take the one-sided values of their own section."""
+        exact = self.exact
         self._inner_joins = joins[1:-1]
-        counts = np.maximum(np.ceil(np.diff(joins) / step).astype(int), 1)
+        counts = np.maximum(np.ceil(np.diff(joins) / steps * (1 - 1e-12)).astype(int), 1)
         self._section_start = joins[:-1]
         self._section_step = np.diff(joins) / counts
         self._section_cells = counts
@@ -43,14 +70,17 @@ class HermiteTable:
         starts, ends, h = [], [], []
         for k, n in enumerate(counts):
             nodes = joins[k] + self._section_step[k] * np.arange(n + 1)
-            nodes[-1] = joins[k + 1] - _ONE_SIDED  # the section's own one-sided end
             starts.append(nodes[:-1])
             ends.append(nodes[1:])
             h.append(np.full(n, self._section_step[k]))
         a, b, h = np.concatenate(starts), np.concatenate(ends), np.concatenate(h)
         self._step = h
-        p, m, c = exact(a)
-        p1, m1, c1 = exact(b)
+        first = np.zeros(a.shape, dtype=bool)
+        first[self._section_offset[true_join[:-1]]] = True
+        last = np.zeros(a.shape, dtype=bool)
+        last[(self._section_offset + counts - 1)[true_join[1:]]] = True
+        p, m, c = _one_sided(exact, a, np.where(first, _ONE_SIDED, 0.0))
+        p1, m1, c1 = _one_sided(exact, b, np.where(last, -_ONE_SIDED, 0.0))
         c0_, c1_, c2_ = p, h * m, 0.5 * h**2 * c
         P = p1 - (c0_ + c1_ + c2_)
         M = h * m1 - (c1_ + 2 * c2_)
@@ -109,3 +139,9 @@ class HermiteTable:
             for value, truth in zip((f, df, ddf), self.exact(x[exact])):
                 value[exact] = truth
         return f, df, ddf
+
+
+def _one_sided(exact: ExactFunction, x: np.ndarray, inside: np.ndarray):
+    """(f, f', f'') at x from the exact values ``inside`` [m] away (second-order Taylor step back)."""
+    f, df, ddf = exact(x + inside)
+    return f - inside * (df - 0.5 * inside * ddf), df - inside * ddf, ddf
