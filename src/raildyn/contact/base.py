@@ -59,15 +59,11 @@ class Configuration:
 def rotation_matrix(yaw, roll) -> np.ndarray:
     """[R2] of eq (8): R2 = Rz(alpha) Rx(beta), shape (..., 3, 3)."""
     ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(roll), np.sin(roll)
-    zero = np.zeros_like(ca)
-    return np.stack(
-        [
-            np.stack([ca, -sa * cb, sa * sb], axis=-1),
-            np.stack([sa, ca * cb, -ca * sb], axis=-1),
-            np.stack([zero, sb, cb], axis=-1),
-        ],
-        axis=-2,
-    )
+    R = np.empty(np.broadcast(ca, cb).shape + (3, 3))
+    R[..., 0, 0], R[..., 0, 1], R[..., 0, 2] = ca, -sa * cb, sa * sb
+    R[..., 1, 0], R[..., 1, 1], R[..., 1, 2] = sa, ca * cb, -ca * sb
+    R[..., 2, 0], R[..., 2, 1], R[..., 2, 2] = 0.0, sb, cb
+    return R
 
 
 @dataclass(frozen=True)

@@ -282,13 +282,10 @@ class Diff(ScalarEquationBackend):
 
         t = newton_in_brackets(evaluate, y[lo], y[hi], F[k, lo], start, 0.1 * _ROOT_TOLERANCE)
         # checks (1)-(4): valid traced root where F vanishes
-        keep = np.nonzero(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE))[0]
-        index, rot, t = index[keep], rot.take(keep), t.take(keep)
+        index, rot, t = _select(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE), index, rot, t)
         D_xx, D_xy, D_yy = difference_derivatives(rot, t)[2:]
-        keep = np.nonzero((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0))[0]   # (5), eq (38)
-        index, rot, t = index[keep], rot.take(keep), t.take(keep)
-        keep = self._unique(index, t.x, t.y)
-        return index[keep], rot.take(keep), t.take(keep)
+        index, rot, t = _select((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0), index, rot, t)   # (5), eq (38)
+        return _select(self._unique(index, t.x, t.y), index, rot, t) if index.size > 1 else (index, rot, t)
 
     def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
         """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
@@ -324,6 +321,17 @@ class Diff(ScalarEquationBackend):
         return order[~repeat]
 
 
+def _select(keep, index, rot: _Rotation, t: _Trace):
+    """The roots picked by a boolean mask or an index array ``keep`` (no copies if it keeps all, in order)."""
+    if keep.dtype == bool:
+        if keep.all():
+            return index, rot, t
+        keep = np.nonzero(keep)[0]
+    elif keep.size == index.size and (keep[1:] > keep[:-1]).all():
+        return index, rot, t
+    return index[keep], rot.take(keep), t.take(keep)
+
+
 def newton_in_brackets(evaluate, a, b, fa, start, tolerance) -> _Trace:
     """Roots of F in the brackets [a, b] (F(a) = ``fa``, F(a) F(b) <= 0) by Newton's method kept inside them:
     a step that leaves the bracket or does not halve the previous one is a bisection (as in
@@ -355,6 +363,9 @@ def newton_in_brackets(evaluate, a, b, fa, start, tolerance) -> _Trace:
         previous[active] = np.abs(nxt - ci)
         active, nxt = active[going], nxt[going]
         c[active] = nxt
+        if active.size == a.size:           # every bracket still going: the new trace replaces the old
+            t = result = evaluate(nxt, None)
+            continue
         t = evaluate(nxt, active)
         for name in _Trace.__slots__:
             getattr(result, name)[active] = getattr(t, name)

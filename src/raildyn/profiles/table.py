@@ -74,7 +74,6 @@ class HermiteTable:
             ends.append(nodes[1:])
             h.append(np.full(n, self._section_step[k]))
         a, b, h = np.concatenate(starts), np.concatenate(ends), np.concatenate(h)
-        self._step = h
         first = np.zeros(a.shape, dtype=bool)
         first[self._section_offset[true_join[:-1]]] = True
         last = np.zeros(a.shape, dtype=bool)
@@ -86,8 +85,13 @@ class HermiteTable:
         M = h * m1 - (c1_ + 2 * c2_)
         C = h**2 * c1 - 2 * c2_
         # f(s) = sum_k c_k s^k on s in [0, 1] matching (f, h f', h^2 f'') at both ends
-        self._coefficients = (c0_, c1_, c2_, 10 * P - 4 * M + 0.5 * C, -15 * P + 7 * M - C, 6 * P - 3 * M + 0.5 * C)
-        self._exact_cells = ~np.isfinite(sum(self._coefficients))
+        c = (c0_, c1_, c2_, 10 * P - 4 * M + 0.5 * C, -15 * P + 7 * M - C, 6 * P - 3 * M + 0.5 * C)
+        # one column per cell: the coefficients of f, of f' (d/dx = d/ds / h) and of f'' in s
+        slope = [k * c[k] / h for k in range(1, 6)]
+        self._slope_columns = np.array(slope)
+        self._columns = np.array([*c, *slope, *((k * (k - 1)) * c[k] / h**2 for k in range(2, 6))])
+        self._section_last = counts - 1
+        self._exact_cells = ~np.isfinite(self._columns.sum(axis=0))
         self._exact_slope_cells = self._exact_cells.copy()
         for fraction in (0.25, 0.5, 0.75):
             inner = a + fraction * h
@@ -105,11 +109,11 @@ class HermiteTable:
     def _locate(self, x, flags):
         """Cell index, local coordinate s in [0, 1] (NaN outside) and the 'use exact' mask of ``flags``."""
         inside = (x >= self.lo) & (x <= self.hi)
-        section = np.searchsorted(self._inner_joins, x, side="right")
-        t = (x - self._section_start[section]) / self._section_step[section]
-        local = np.clip(np.where(inside, t, 0.0).astype(np.intp), 0, self._section_cells[section] - 1)
+        section = self._inner_joins.searchsorted(x, side="right")
+        t = np.where(inside, x - self._section_start[section], np.nan) / self._section_step[section]
+        local = np.minimum(np.where(inside, t, 0.0).astype(np.intp), self._section_last[section])
         cell = self._section_offset[section] + local
-        return cell, np.where(inside, t, np.nan) - local, flags[cell] & inside
+        return cell, t - local, flags[cell] & inside
 
     def slope(self, x) -> np.ndarray:
         """f'(x) alone, cheaper than the full evaluation (exact fallback only where f' itself
@@ -118,9 +122,9 @@ class HermiteTable:
         if x.ndim == 0:
             return self.slope(x[None])[0]
         cell, s, exact = self._locate(x, self._exact_slope_cells)
-        c1, c2, c3, c4, c5 = (c[cell] for c in self._coefficients[1:])
-        df = (c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))) / self._step[cell]
-        if np.any(exact):
+        d1, d2, d3, d4, d5 = self._slope_columns[:, cell]
+        df = d1 + s * (d2 + s * (d3 + s * (d4 + s * d5)))
+        if exact.any():
             df[exact] = self.exact(x[exact])[1]
         return df
 
@@ -130,16 +134,14 @@ class HermiteTable:
         if x.ndim == 0:
             return tuple(value[0] for value in self(x[None]))
         cell, s, exact = self._locate(x, self._exact_cells)
-        c0, c1, c2, c3, c4, c5 = (c[cell] for c in self._coefficients)
-        h = self._step[cell]
+        c0, c1, c2, c3, c4, c5, d1, d2, d3, d4, d5, e2, e3, e4, e5 = self._columns[:, cell]
         f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        df = (c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))) / h
-        ddf = (2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))) / h**2
-        if np.any(exact):
+        df = d1 + s * (d2 + s * (d3 + s * (d4 + s * d5)))
+        ddf = e2 + s * (e3 + s * (e4 + s * e5))
+        if exact.any():
             for value, truth in zip((f, df, ddf), self.exact(x[exact])):
                 value[exact] = truth
         return f, df, ddf
-
 
 def _one_sided(exact: ExactFunction, x: np.ndarray, inside: np.ndarray):
     """(f, f', f'') at x from the exact values ``inside`` [m] away (second-order Taylor step back)."""
