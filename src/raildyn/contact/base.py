@@ -196,15 +196,21 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
     arrays = [lateral_displacement, yaw, roll] + ([] if vertical_position is None else [vertical_position])
     names = ["lateral_displacement", "yaw", "roll", "vertical_position"]
     try:
-        arrays = [np.ravel(a).astype(float) for a in np.broadcast_arrays(*[np.asarray(a, dtype=float) for a in arrays])]
+        arrays = [np.asarray(a, dtype=float) for a in arrays]
+        shape = np.broadcast_shapes(*(a.shape for a in arrays))
     except (ValueError, TypeError) as exc:
         raise ContactError(f"contact inputs cannot be combined: {exc}") from None
-    for name, a in zip(names, arrays):
-        if not np.all(np.isfinite(a)):
-            bad = a[~np.isfinite(a)][0]
-            raise ContactError(f"{name} = {bad} is not a finite number; contact detection needs finite inputs")
+    block = np.empty((len(arrays),) + shape)                 # one copy; its rows are the inputs
+    for i, a in enumerate(arrays):
+        block[i] = a
+    arrays = list(block.reshape(len(arrays), -1))
+    if not np.isfinite(block).all():
+        for name, a in zip(names, arrays):
+            if not np.isfinite(a).all():
+                bad = a[~np.isfinite(a)][0]
+                raise ContactError(f"{name} = {bad} is not a finite number; contact detection needs finite inputs")
     for name, a in zip(("yaw", "roll"), arrays[1:3]):
-        if a.size and np.max(np.abs(a)) > MAX_ANGLE:
+        if a.size and np.abs(a).max() > MAX_ANGLE:
             bad = a[np.argmax(np.abs(a))]
             raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= {MAX_ANGLE} rad "
                                f"(a wheelset turned this far is off the track)")
@@ -241,8 +247,17 @@ def get_backend(method) -> type[ContactBackend]:
 
 # ----------------------------------------------------------------------------- shared geometry
 def wheel_point(x_w, y_w, r):
-    """p_w of eq (9): the wheel surface point (x_w, y_w, -sqrt(r^2 - x_w^2)), shape (..., 3)."""
-    return np.stack([x_w, y_w, -np.sqrt(r**2 - x_w**2)], axis=-1)
+    """p_w of eq (9): the wheel surface points (x_w, y_w, -sqrt(r^2 - x_w^2)) of arrays (k,), shape (k, 3)."""
+    return columns(x_w, y_w, -np.sqrt(r**2 - x_w**2))
+
+
+def columns(*values) -> np.ndarray:
+    """The arrays (k,) and scalars ``values`` (at least one array) as the columns of one (k, m)
+    array (np.stack's result on axis -1, without its per-call overhead)."""
+    out = np.empty((next(np.size(v) for v in values if np.ndim(v)), len(values)))
+    for i, value in enumerate(values):
+        out[:, i] = value
+    return out
 
 
 def points_from_minima(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None) -> ContactPoints:
@@ -301,19 +316,19 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     else:
         r, dr, ddr, b, db, ddb = profiles
     slope = np.sqrt(1.0 + db**2)
-    normal = np.stack([np.zeros_like(db), -db, np.ones_like(db)], axis=-1) / slope[:, None]  # eq (17)
+    normal = columns(0.0, -db / slope, 1.0 / slope)  # eq (17)
     wheel_slope = np.sqrt(1.0 + dr**2)
     # convex towards the other body is positive: the wheel's meridian curvature is -r''/(1+r'^2)^1.5
     # and its circumferential normal curvature cos(phi)/r, phi the normal's angle to the radius
-    wheel_curvature = np.stack([1.0 / (r * wheel_slope), -ddr / wheel_slope**3], axis=-1)
-    rail_curvature = np.stack([np.zeros_like(ddb), -ddb / slope**3], axis=-1)
-    rail = np.stack([rail_xy[:, 0], rail_xy[:, 1], b], axis=-1)
+    wheel_curvature = columns(1.0 / (r * wheel_slope), -ddr / wheel_slope**3)
+    rail_curvature = columns(0.0, -ddb / slope**3)
+    rail = columns(rail_xy[:, 0], rail_xy[:, 1], b)
     points = ContactPoints(
         config.size, np.asarray(index, dtype=int), wheel, rail, penetration, np.arctan(config.side * db), r, normal,
         wheel_curvature, rail_curvature,
     )
     order = np.lexsort((np.abs(rail[:, 1]), points.config))
-    return points if np.all(order[1:] > order[:-1]) else points.select(order)
+    return points if (order[1:] > order[:-1]).all() else points.select(order)
 
 
 _INSTANCES: "weakref.WeakKeyDictionary[WheelRailPair, dict]" = weakref.WeakKeyDictionary()

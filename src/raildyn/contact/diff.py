@@ -40,7 +40,7 @@ import os
 
 import numpy as np
 
-from .base import Configuration, ContactBackend, ContactPoints, points_from_gaps, points_from_minima, register
+from .base import Configuration, ContactBackend, ContactPoints, columns, points_from_gaps, points_from_minima, register
 
 _REFINE_STEPS = 30          # Illinois steps (superlinear; 0.25 mm brackets shrink below 1e-12 m)
 _ROOT_TOLERANCE = 1e-9      # |F| at an accepted root (F is a slope, dimensionless)
@@ -107,7 +107,8 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
     ``F`` is NaN where the point is not valid. Without ``ddr`` (r'') only F is computed, with the
     rail slope b' alone (the grid); with it also dF/dy and b, b', b'' at the rail point Y (the
     refinement, whose last evaluation gives every quantity the contact point needs). ``certain``:
-    the caller has proved checks (1)-(3) for every point (:meth:`Diff.window`); they are skipped.
+    the caller has proved checks (1)-(3) for every y between the grid's ends (:meth:`Diff.window`);
+    they are skipped.
     """
     t = _Trace()
     rdr = r * dr
@@ -118,7 +119,7 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
     x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
     Q = np.sqrt(np.maximum(r**2 - x**2, 0.0))
     if certain:
-        valid, g = True, rdr / Q
+        valid, g = np.ones(np.shape(x), dtype=bool), rdr / Q
     else:
         residual = rot.A1 * Q - (rot.C1 * x + D1)                # eq (44) unsquared
         valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
@@ -151,11 +152,11 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
     """First estimate of the root of F in [y_j, y_j+1] of rows k: y as the cubic through the four
     grid values around the bracket, taken as a function of F, at F = 0 (inverse interpolation;
     error of order h^4). Where the four values are not finite and monotone: the secant."""
-    columns = np.clip(j[:, None] + np.arange(-1, 3), 0, y.size - 1)
-    f, yy = F[k[:, None], columns], y[columns]
-    step = np.diff(f, axis=1)
-    usable = np.all(np.isfinite(f), axis=1) & (np.all(step > 0, axis=1) | np.all(step < 0, axis=1))
-    usable &= (columns[:, 0] == j - 1) & (columns[:, 3] == j + 2)
+    nodes = np.minimum(np.maximum(j[:, None] + _AROUND, 0), y.size - 1)
+    f, yy = F[k[:, None], nodes], y[nodes]
+    step = f[:, 1:] - f[:, :-1]
+    usable = np.isfinite(f).all(axis=1) & ((step > 0).all(axis=1) | (step < 0).all(axis=1))
+    usable &= (j >= 1) & (j + 2 < y.size)
     with np.errstate(divide="ignore", invalid="ignore"):
         # Lagrange weights at F = 0: prod_{m != i} f_m / (f_m - f_i)
         pairs = f[:, None, :] / (f[:, None, :] - f[:, :, None])      # [k, i, m]
@@ -166,6 +167,7 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
 
 
 _DIAGONAL = np.arange(4)
+_AROUND = np.arange(-1, 3)   # the grid nodes around a bracket [j, j + 1]
 
 
 def difference_derivatives(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, ...]:
@@ -212,9 +214,13 @@ class ScalarEquationBackend(ContactBackend):
         super().__init__(pair, **options)
         self._grid = running_surface(pair, self.settings["grid_step"])
         self._profile = pair.wheel_radius(self._grid)
-        r, dr, _ = self._profile
-        #: r_min, r_max [m] and max |r'| over the grid
-        self._radius_bounds = (float(np.min(r)), float(np.max(r)), float(np.max(np.abs(dr))))
+        r, dr, ddr = self._profile
+        h = float(self._grid[1] - self._grid[0])
+        slope_max = float(np.max(np.abs(dr)))
+        #: r_min, r_max [m] and max |r'| between the grid's ends: the nodes' extremes widened by
+        #: h max|r'| and h max|r''| (mean-value bounds over a cell, with the nodes' maxima)
+        self._radius_bounds = (float(np.min(r)) - h * slope_max, float(np.max(r)) + h * slope_max,
+                               slope_max + h * float(np.max(np.abs(ddr))))
 
     def grid_inputs(self, config: Configuration, R: np.ndarray, chunk: slice):
         """The grid of y_w on the configuration's side with r and r' there, the rotations (k, 1, 3, 3)
@@ -253,8 +259,8 @@ class Diff(ScalarEquationBackend):
         if t is None or index.size == 0:
             return points_from_minima(self.pair, config, index, np.zeros(0), np.zeros(0), R)
         # the contact quantities from the last evaluation of the refinement: no table is read again
-        wheel = np.stack([t.x, t.y, -t.Q], axis=-1)                       # eq (9)
-        rail_xy = np.stack([rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y], axis=-1)  # eq (35)
+        wheel = columns(t.x, t.y, -t.Q)                                    # eq (9)
+        rail_xy = columns(rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y)  # eq (35)
         gap = rot.r32 * t.y - rot.r33 * t.Q - t.b                          # D with Gz = 0, eq (39)
         return points_from_gaps(self.pair, config, index, wheel, rail_xy, gap, t.db,
                                 (t.r, t.dr, t.ddr, t.b, t.db, t.ddb))
@@ -278,7 +284,7 @@ class Diff(ScalarEquationBackend):
         def evaluate(c, which):
             r, dr, ddr = self.pair.wheel_radius(c)
             return reduced_equation(rot if which is None else rot.take(which), gy if which is None else gy[which],
-                                    c, r, dr, self.pair, ddr)
+                                    c, r, dr, self.pair, ddr, certain)
 
         t = newton_in_brackets(evaluate, y[lo], y[hi], F[k, lo], start, 0.1 * _ROOT_TOLERANCE)
         # checks (1)-(4): valid traced root where F vanishes
@@ -290,7 +296,7 @@ class Diff(ScalarEquationBackend):
     def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
         """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
         (rot, gy of shape (k, 1)); elsewhere F is NaN, so no root is lost. And whether checks
-        (1)-(3) provably hold on the whole grid for all k: with |r r'| <= m r, P = den r^2 - D1^2 >=
+        (1)-(3) provably hold between the grid's ends (nodes and Newton points) for all k: with |r r'| <= m r, P = den r^2 - D1^2 >=
         den r_min^2 - (r21 r33 m r_max)^2 > 0 (1); |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den
         < r_min (2); and C1 sqrt(P) > |A1 D1| (3), the condition under which the traced root
         satisfies eq (44) unsquared (module notes), which its round-off then meets by far."""
@@ -299,13 +305,14 @@ class Diff(ScalarEquationBackend):
         D1_max = np.abs(rot.r21 * rot.r33) * slope_max * r_max
         P_min = den * r_min**2 - D1_max**2
         X = (np.abs(rot.A1) * np.sqrt(den) * r_max + np.abs(rot.C1) * D1_max) / den
-        certain = bool(np.all((P_min > 0.0) & (X < 0.5 * r_min) & (rot.C1 * np.sqrt(np.maximum(P_min, 0.0)) > 2.0 * np.abs(rot.A1) * D1_max)))
+        certain = bool(((P_min > 0.0) & (X < 0.5 * r_min) & (rot.C1 * np.sqrt(np.maximum(P_min, 0.0)) > 2.0 * np.abs(rot.A1) * D1_max)).all())
         # |Y - (Gy + r22 y)| <= |r21| X + |r23| r_max; y = side * grid, Y on the side's rail
         reach = np.abs(rot.r21) * X + np.abs(rot.r23) * r_max + self.settings["grid_step"]
         lo, hi = self.pair.rail_domain
         shift = side * gy
-        first = np.min((lo - shift - reach) / rot.r22) if np.all(rot.r22 > 0) else -np.inf
-        last = np.max((hi - shift + reach) / rot.r22) if np.all(rot.r22 > 0) else np.inf
+        upright = (rot.r22 > 0).all()
+        first = ((lo - shift - reach) / rot.r22).min() if upright else -np.inf
+        last = ((hi - shift + reach) / rot.r22).max() if upright else np.inf
         j0 = max(int(np.searchsorted(self._grid, first)) - 2, 0)
         j1 = min(int(np.searchsorted(self._grid, last)) + 2, self._grid.size)
         return slice(j0, max(j1, j0)), certain
