@@ -115,9 +115,9 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
     D1 = rot.r21 * rot.r33 * rdr
     den = rot.C1**2 + rot.A1**2
     P = den * r**2 - D1**2                                       # eq (46) discriminant / A1^2
-    sqrt_P = np.sqrt(np.maximum(P, 0.0))
+    sqrt_P = np.sqrt(P if certain else np.maximum(P, 0.0))       # certain: P > 0 and |x| < r
     x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
-    Q = np.sqrt(np.maximum(r**2 - x**2, 0.0))
+    Q = np.sqrt(r**2 - x**2 if certain else np.maximum(r**2 - x**2, 0.0))
     if certain:
         valid, g = np.ones(np.shape(x), dtype=bool), rdr / Q
     else:
@@ -138,8 +138,11 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
         curve = dr**2 + r * ddr                                  # (r r')'
         dD1 = rot.r21 * rot.r33 * curve
         dP = 2.0 * (den * rdr - D1 * dD1)
-        dx = (rot.A1 * dP / (2.0 * np.where(sqrt_P > 0, sqrt_P, np.nan)) - rot.C1 * dD1) / den
-        dx = np.where(rot.A1 == 0.0, -rot.C1 * dD1 / den, dx)
+        if certain:                                              # sqrt_P > 0: A1 = 0 needs no care
+            dx = (rot.A1 * dP / (2.0 * sqrt_P) - rot.C1 * dD1) / den
+        else:
+            dx = (rot.A1 * dP / (2.0 * np.where(sqrt_P > 0, sqrt_P, np.nan)) - rot.C1 * dD1) / den
+            dx = np.where(rot.A1 == 0.0, -rot.C1 * dD1 / den, dx)
         dQ = (rdr - x * dx) / Q
         dg = (curve - g * dQ) / Q
         dY = rot.r21 * dx + rot.r22 - rot.r23 * dQ
@@ -347,33 +350,33 @@ def newton_in_brackets(evaluate, a, b, fa, start, tolerance) -> _Trace:
     lies inside. Stops where |F| <= ``tolerance`` and the next Newton step would be below 1e-11 m
     (a near-tangent root with a small dF keeps going), or the bracket is narrower than 1e-13 m; returns
     the trace at each bracket's last point (so the caller reads every quantity from it)."""
-    a, b, fa = (np.array(v, dtype=float) for v in (a, b, fa))
+    a, b, fa = (np.asarray(v, dtype=float) for v in (a, b, fa))
     c = np.where(np.isfinite(start) & ((start - a) * (start - b) < 0), start, 0.5 * (a + b))
     previous = np.abs(b - a)
-    result = evaluate(c.copy(), None)
-    active, t = np.arange(a.size), result
+    t = result = evaluate(c, None)
+    active = None                       # indices of the brackets still refined (None: all)
     for _ in range(_REFINE_STEPS):
+        # the arrays a, b, fa, c, previous hold the active brackets only
         f = np.where(np.isfinite(t.F), t.F, 0.0)
-        ci, ai, bi, fai = c[active], a[active], b[active], fa[active]
-        same = np.sign(f) == np.sign(fai)
-        ai, bi = np.where(same, ci, ai), np.where(same, bi, ci)
-        fa[active] = np.where(same, f, fai)
-        a[active], b[active] = ai, bi
+        same = np.sign(f) == np.sign(fa)
+        a, b, fa = np.where(same, c, a), np.where(same, b, c), np.where(same, f, fa)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = f / t.dF
-        going = ((np.abs(f) > tolerance) | ~(np.abs(step) <= _STEP_TOLERANCE)) & (np.abs(bi - ai) > 1e-13)
+        going = ((np.abs(f) > tolerance) | ~(np.abs(step) <= _STEP_TOLERANCE)) & (np.abs(b - a) > 1e-13)
         if not going.any():
             break
-        newton = ci - step
-        bisect = ~(np.isfinite(newton) & ((newton - ai) * (newton - bi) < 0) & (np.abs(step) < 0.5 * previous[active]))
-        nxt = np.where(bisect, 0.5 * (ai + bi), newton)
-        previous[active] = np.abs(nxt - ci)
-        active, nxt = active[going], nxt[going]
-        c[active] = nxt
-        if active.size == a.size:           # every bracket still going: the new trace replaces the old
-            t = result = evaluate(nxt, None)
-            continue
-        t = evaluate(nxt, active)
-        for name in _Trace.__slots__:
-            getattr(result, name)[active] = getattr(t, name)
+        newton = c - step
+        bisect = ~(np.isfinite(newton) & ((newton - a) * (newton - b) < 0) & (np.abs(step) < 0.5 * previous))
+        nxt = np.where(bisect, 0.5 * (a + b), newton)
+        previous = np.abs(nxt - c)
+        if not going.all():
+            a, b, fa, previous, nxt = a[going], b[going], fa[going], previous[going], nxt[going]
+            active = np.nonzero(going)[0] if active is None else active[going]
+        c = nxt
+        t = evaluate(c, active)
+        if active is None:
+            result = t
+        else:
+            for name in _Trace.__slots__:
+                getattr(result, name)[active] = getattr(t, name)
     return result
