@@ -254,7 +254,7 @@ def wheel_point(x_w, y_w, r):
 def columns(*values) -> np.ndarray:
     """The arrays (k,) and scalars ``values`` (at least one array) as the columns of one (k, m)
     array (np.stack's result on axis -1, without its per-call overhead)."""
-    out = np.empty((next(np.size(v) for v in values if np.ndim(v)), len(values)))
+    out = np.empty((np.broadcast(*values).size, len(values)))
     for i, value in enumerate(values):
         out[:, i] = value
     return out

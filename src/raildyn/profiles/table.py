@@ -31,6 +31,7 @@ import numpy as np
 _ONE_SIDED = 1e-8
 #: how many times smaller the cells of a steep turn are
 _REFINE = 8
+_EXPONENTS = np.arange(6)
 
 ExactFunction = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 
@@ -89,9 +90,12 @@ class HermiteTable:
         # one column per cell: the coefficients of f, of f' (d/dx = d/ds / h) and of f'' in s
         slope = [k * c[k] / h for k in range(1, 6)]
         self._slope_columns = np.array(slope)
-        self._columns = np.array([*c, *slope, *((k * (k - 1)) * c[k] / h**2 for k in range(2, 6))])
+        curvature = [(k * (k - 1)) * c[k] / h**2 for k in range(2, 6)]
+        zero = np.zeros_like(h)
+        # [quantity, power of s, cell]: f = sum_k [0, k] s^k, f' = sum_k [1, k] s^k, f'' = sum_k [2, k] s^k
+        self._powers = np.array([c, [*slope, zero], [*curvature, zero, zero]])
         self._section_last = counts - 1
-        self._exact_cells = ~np.isfinite(self._columns.sum(axis=0))
+        self._exact_cells = ~np.isfinite(self._powers.sum(axis=(0, 1)))
         self._exact_slope_cells = self._exact_cells.copy()
         for fraction in (0.25, 0.5, 0.75):
             inner = a + fraction * h
@@ -134,10 +138,8 @@ class HermiteTable:
         if x.ndim == 0:
             return tuple(value[0] for value in self(x[None]))
         cell, s, exact = self._locate(x, self._exact_cells)
-        c0, c1, c2, c3, c4, c5, d1, d2, d3, d4, d5, e2, e3, e4, e5 = self._columns[:, cell]
-        f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        df = d1 + s * (d2 + s * (d3 + s * (d4 + s * d5)))
-        ddf = e2 + s * (e3 + s * (e4 + s * e5))
+        # the three polynomials at once (3 numpy calls, not 24: the online search evaluates few points)
+        f, df, ddf = np.add.reduce(self._powers[:, :, cell] * s ** _EXPONENTS.reshape((6,) + (1,) * s.ndim), axis=1)
         if exact.any():
             for value, truth in zip((f, df, ddf), self.exact(x[exact])):
                 value[exact] = truth
