@@ -299,10 +299,13 @@ class Diff(ScalarEquationBackend):
     def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
         """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
         (rot, gy of shape (k, 1)); elsewhere F is NaN, so no root is lost. And whether checks
-        (1)-(3) provably hold between the grid's ends (nodes and Newton points) for all k: with |r r'| <= m r, P = den r^2 - D1^2 >=
-        den r_min^2 - (r21 r33 m r_max)^2 > 0 (1); |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den
-        < r_min (2); and C1 sqrt(P) > |A1 D1| (3), the condition under which the traced root
-        satisfies eq (44) unsquared (module notes), which its round-off then meets by far."""
+        (1)-(3) provably hold between the grid's ends (its nodes and Newton's points) for all k:
+        with |r r'| <= m r, P = den r^2 - D1^2 >= den r_min^2 - (r21 r33 m r_max)^2 > 0 (1);
+        |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den < r_min (2); and
+        C1 sqrt(P) > |A1 D1| (3), the condition under which the traced root satisfies eq (44)
+        unsquared (module notes), which its round-off then meets by far. The bounds r_min, r_max,
+        m are the grid nodes' extremes widened by one cell's mean-value change (``__init__``),
+        and the tests carry factors of 2, so they hold between the nodes too."""
         r_min, r_max, slope_max = self._radius_bounds
         den = rot.C1**2 + rot.A1**2
         D1_max = np.abs(rot.r21 * rot.r33) * slope_max * r_max
