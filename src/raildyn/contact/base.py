@@ -203,7 +203,7 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
     block = np.empty((len(arrays),) + shape)                 # one copy; its rows are the inputs
     for i, a in enumerate(arrays):
         block[i] = a
-    arrays = list(block.reshape(len(arrays), -1))
+    arrays = list(block.reshape(len(arrays), block[0].size))
     if not np.isfinite(block).all():
         for name, a in zip(names, arrays):
             if not np.isfinite(a).all():
