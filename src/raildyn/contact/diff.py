@@ -278,8 +278,10 @@ class Diff(ScalarEquationBackend):
         F = reduced_equation(grid_rot, gy, y, r, dr, self.pair, certain=certain).F
         k, j = np.nonzero(np.sign(F[:, :-1]) * np.sign(F[:, 1:]) < 0)
         zero_k, zero_j = np.nonzero(F == 0.0)          # a root on a grid node: a bracket of zero width
-        start = np.concatenate([inverse_cubic_root(F, y, k, j), y[zero_j]])
-        k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([j, zero_j]), np.concatenate([j + 1, zero_j])
+        start, lo, hi = inverse_cubic_root(F, y, k, j), j, j + 1
+        if zero_k.size:
+            start = np.concatenate([start, y[zero_j]])
+            k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([lo, zero_j]), np.concatenate([hi, zero_j])
         index = global_index[k]
         rot = _Rotation(R[index])
         gy = config.lateral_displacement[index]
