@@ -40,7 +40,7 @@ import os
 
 import numpy as np
 
-from .base import Configuration, ContactBackend, ContactPoints, points_from_gaps, points_from_minima, register
+from .base import Configuration, ContactBackend, ContactPoints, columns, points_from_gaps, points_from_minima, register
 
 _REFINE_STEPS = 30          # Illinois steps (superlinear; 0.25 mm brackets shrink below 1e-12 m)
 _ROOT_TOLERANCE = 1e-9      # |F| at an accepted root (F is a slope, dimensionless)
@@ -107,18 +107,19 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
     ``F`` is NaN where the point is not valid. Without ``ddr`` (r'') only F is computed, with the
     rail slope b' alone (the grid); with it also dF/dy and b, b', b'' at the rail point Y (the
     refinement, whose last evaluation gives every quantity the contact point needs). ``certain``:
-    the caller has proved checks (1)-(3) for every point (:meth:`Diff.window`); they are skipped.
+    the caller has proved checks (1)-(3) for every y between the grid's ends (:meth:`Diff.window`);
+    they are skipped.
     """
     t = _Trace()
     rdr = r * dr
     D1 = rot.r21 * rot.r33 * rdr
     den = rot.C1**2 + rot.A1**2
     P = den * r**2 - D1**2                                       # eq (46) discriminant / A1^2
-    sqrt_P = np.sqrt(np.maximum(P, 0.0))
+    sqrt_P = np.sqrt(P if certain else np.maximum(P, 0.0))       # certain: P > 0 and |x| < r
     x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
-    Q = np.sqrt(np.maximum(r**2 - x**2, 0.0))
+    Q = np.sqrt(r**2 - x**2 if certain else np.maximum(r**2 - x**2, 0.0))
     if certain:
-        valid, g = True, rdr / Q
+        valid, g = np.ones(np.shape(x), dtype=bool), rdr / Q
     else:
         residual = rot.A1 * Q - (rot.C1 * x + D1)                # eq (44) unsquared
         valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
@@ -137,8 +138,11 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
         curve = dr**2 + r * ddr                                  # (r r')'
         dD1 = rot.r21 * rot.r33 * curve
         dP = 2.0 * (den * rdr - D1 * dD1)
-        dx = (rot.A1 * dP / (2.0 * np.where(sqrt_P > 0, sqrt_P, np.nan)) - rot.C1 * dD1) / den
-        dx = np.where(rot.A1 == 0.0, -rot.C1 * dD1 / den, dx)
+        if certain:                                              # sqrt_P > 0: A1 = 0 needs no care
+            dx = (rot.A1 * dP / (2.0 * sqrt_P) - rot.C1 * dD1) / den
+        else:
+            dx = (rot.A1 * dP / (2.0 * np.where(sqrt_P > 0, sqrt_P, np.nan)) - rot.C1 * dD1) / den
+            dx = np.where(rot.A1 == 0.0, -rot.C1 * dD1 / den, dx)
         dQ = (rdr - x * dx) / Q
         dg = (curve - g * dQ) / Q
         dY = rot.r21 * dx + rot.r22 - rot.r23 * dQ
@@ -151,11 +155,11 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
     """First estimate of the root of F in [y_j, y_j+1] of rows k: y as the cubic through the four
     grid values around the bracket, taken as a function of F, at F = 0 (inverse interpolation;
     error of order h^4). Where the four values are not finite and monotone: the secant."""
-    columns = np.clip(j[:, None] + np.arange(-1, 3), 0, y.size - 1)
-    f, yy = F[k[:, None], columns], y[columns]
-    step = np.diff(f, axis=1)
-    usable = np.all(np.isfinite(f), axis=1) & (np.all(step > 0, axis=1) | np.all(step < 0, axis=1))
-    usable &= (columns[:, 0] == j - 1) & (columns[:, 3] == j + 2)
+    nodes = np.minimum(np.maximum(j[:, None] + _AROUND, 0), y.size - 1)
+    f, yy = F[k[:, None], nodes], y[nodes]
+    step = f[:, 1:] - f[:, :-1]
+    usable = np.isfinite(f).all(axis=1) & ((step > 0).all(axis=1) | (step < 0).all(axis=1))
+    usable &= (j >= 1) & (j + 2 < y.size)
     with np.errstate(divide="ignore", invalid="ignore"):
         # Lagrange weights at F = 0: prod_{m != i} f_m / (f_m - f_i)
         pairs = f[:, None, :] / (f[:, None, :] - f[:, :, None])      # [k, i, m]
@@ -166,6 +170,7 @@ def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarra
 
 
 _DIAGONAL = np.arange(4)
+_AROUND = np.arange(-1, 3)   # the grid nodes around a bracket [j, j + 1]
 
 
 def difference_derivatives(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, ...]:
@@ -212,9 +217,13 @@ class ScalarEquationBackend(ContactBackend):
         super().__init__(pair, **options)
         self._grid = running_surface(pair, self.settings["grid_step"])
         self._profile = pair.wheel_radius(self._grid)
-        r, dr, _ = self._profile
-        #: r_min, r_max [m] and max |r'| over the grid
-        self._radius_bounds = (float(np.min(r)), float(np.max(r)), float(np.max(np.abs(dr))))
+        r, dr, ddr = self._profile
+        h = float(self._grid[1] - self._grid[0])
+        slope_max = float(np.max(np.abs(dr)))
+        #: r_min, r_max [m] and max |r'| between the grid's ends: the nodes' extremes widened by
+        #: h max|r'| and h max|r''| (mean-value bounds over a cell, with the nodes' maxima)
+        self._radius_bounds = (float(np.min(r)) - h * slope_max, float(np.max(r)) + h * slope_max,
+                               slope_max + h * float(np.max(np.abs(ddr))))
 
     def grid_inputs(self, config: Configuration, R: np.ndarray, chunk: slice):
         """The grid of y_w on the configuration's side with r and r' there, the rotations (k, 1, 3, 3)
@@ -253,8 +262,8 @@ class Diff(ScalarEquationBackend):
         if t is None or index.size == 0:
             return points_from_minima(self.pair, config, index, np.zeros(0), np.zeros(0), R)
         # the contact quantities from the last evaluation of the refinement: no table is read again
-        wheel = np.stack([t.x, t.y, -t.Q], axis=-1)                       # eq (9)
-        rail_xy = np.stack([rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y], axis=-1)  # eq (35)
+        wheel = columns(t.x, t.y, -t.Q)                                    # eq (9)
+        rail_xy = columns(rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y)  # eq (35)
         gap = rot.r32 * t.y - rot.r33 * t.Q - t.b                          # D with Gz = 0, eq (39)
         return points_from_gaps(self.pair, config, index, wheel, rail_xy, gap, t.db,
                                 (t.r, t.dr, t.ddr, t.b, t.db, t.ddb))
@@ -269,8 +278,10 @@ class Diff(ScalarEquationBackend):
         F = reduced_equation(grid_rot, gy, y, r, dr, self.pair, certain=certain).F
         k, j = np.nonzero(np.sign(F[:, :-1]) * np.sign(F[:, 1:]) < 0)
         zero_k, zero_j = np.nonzero(F == 0.0)          # a root on a grid node: a bracket of zero width
-        start = np.concatenate([inverse_cubic_root(F, y, k, j), y[zero_j]])
-        k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([j, zero_j]), np.concatenate([j + 1, zero_j])
+        start, lo, hi = inverse_cubic_root(F, y, k, j), j, j + 1
+        if zero_k.size:
+            start = np.concatenate([start, y[zero_j]])
+            k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([lo, zero_j]), np.concatenate([hi, zero_j])
         index = global_index[k]
         rot = _Rotation(R[index])
         gy = config.lateral_displacement[index]
@@ -278,37 +289,38 @@ class Diff(ScalarEquationBackend):
         def evaluate(c, which):
             r, dr, ddr = self.pair.wheel_radius(c)
             return reduced_equation(rot if which is None else rot.take(which), gy if which is None else gy[which],
-                                    c, r, dr, self.pair, ddr)
+                                    c, r, dr, self.pair, ddr, certain)
 
         t = newton_in_brackets(evaluate, y[lo], y[hi], F[k, lo], start, 0.1 * _ROOT_TOLERANCE)
         # checks (1)-(4): valid traced root where F vanishes
-        keep = np.nonzero(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE))[0]
-        index, rot, t = index[keep], rot.take(keep), t.take(keep)
+        index, rot, t = _select(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE), index, rot, t)
         D_xx, D_xy, D_yy = difference_derivatives(rot, t)[2:]
-        keep = np.nonzero((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0))[0]   # (5), eq (38)
-        index, rot, t = index[keep], rot.take(keep), t.take(keep)
-        keep = self._unique(index, t.x, t.y)
-        return index[keep], rot.take(keep), t.take(keep)
+        index, rot, t = _select((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0), index, rot, t)   # (5), eq (38)
+        return _select(self._unique(index, t.x, t.y), index, rot, t) if index.size > 1 else (index, rot, t)
 
     def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
         """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
         (rot, gy of shape (k, 1)); elsewhere F is NaN, so no root is lost. And whether checks
-        (1)-(3) provably hold on the whole grid for all k: with |r r'| <= m r, P = den r^2 - D1^2 >=
-        den r_min^2 - (r21 r33 m r_max)^2 > 0 (1); |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den
-        < r_min (2); and C1 sqrt(P) > |A1 D1| (3), the condition under which the traced root
-        satisfies eq (44) unsquared (module notes), which its round-off then meets by far."""
+        (1)-(3) provably hold between the grid's ends (its nodes and Newton's points) for all k:
+        with |r r'| <= m r, P = den r^2 - D1^2 >= den r_min^2 - (r21 r33 m r_max)^2 > 0 (1);
+        |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den < r_min (2); and
+        C1 sqrt(P) > |A1 D1| (3), the condition under which the traced root satisfies eq (44)
+        unsquared (module notes), which its round-off then meets by far. The bounds r_min, r_max,
+        m are the grid nodes' extremes widened by one cell's mean-value change (``__init__``),
+        and the tests carry factors of 2, so they hold between the nodes too."""
         r_min, r_max, slope_max = self._radius_bounds
         den = rot.C1**2 + rot.A1**2
         D1_max = np.abs(rot.r21 * rot.r33) * slope_max * r_max
         P_min = den * r_min**2 - D1_max**2
         X = (np.abs(rot.A1) * np.sqrt(den) * r_max + np.abs(rot.C1) * D1_max) / den
-        certain = bool(np.all((P_min > 0.0) & (X < 0.5 * r_min) & (rot.C1 * np.sqrt(np.maximum(P_min, 0.0)) > 2.0 * np.abs(rot.A1) * D1_max)))
+        certain = bool(((P_min > 0.0) & (X < 0.5 * r_min) & (rot.C1 * np.sqrt(np.maximum(P_min, 0.0)) > 2.0 * np.abs(rot.A1) * D1_max)).all())
         # |Y - (Gy + r22 y)| <= |r21| X + |r23| r_max; y = side * grid, Y on the side's rail
         reach = np.abs(rot.r21) * X + np.abs(rot.r23) * r_max + self.settings["grid_step"]
         lo, hi = self.pair.rail_domain
         shift = side * gy
-        first = np.min((lo - shift - reach) / rot.r22) if np.all(rot.r22 > 0) else -np.inf
-        last = np.max((hi - shift + reach) / rot.r22) if np.all(rot.r22 > 0) else np.inf
+        upright = (rot.r22 > 0).all()
+        first = ((lo - shift - reach) / rot.r22).min() if upright else -np.inf
+        last = ((hi - shift + reach) / rot.r22).max() if upright else np.inf
         j0 = max(int(np.searchsorted(self._grid, first)) - 2, 0)
         j1 = min(int(np.searchsorted(self._grid, last)) + 2, self._grid.size)
         return slice(j0, max(j1, j0)), certain
@@ -324,6 +336,17 @@ class Diff(ScalarEquationBackend):
         return order[~repeat]
 
 
+def _select(keep, index, rot: _Rotation, t: _Trace):
+    """The roots picked by a boolean mask or an index array ``keep`` (no copies if it keeps all, in order)."""
+    if keep.dtype == bool:
+        if keep.all():
+            return index, rot, t
+        keep = np.nonzero(keep)[0]
+    elif keep.size == index.size and (keep[1:] > keep[:-1]).all():
+        return index, rot, t
+    return index[keep], rot.take(keep), t.take(keep)
+
+
 def newton_in_brackets(evaluate, a, b, fa, start, tolerance) -> _Trace:
     """Roots of F in the brackets [a, b] (F(a) = ``fa``, F(a) F(b) <= 0) by Newton's method kept inside them:
     a step that leaves the bracket or does not halve the previous one is a bisection (as in
@@ -332,30 +355,33 @@ def newton_in_brackets(evaluate, a, b, fa, start, tolerance) -> _Trace:
     lies inside. Stops where |F| <= ``tolerance`` and the next Newton step would be below 1e-11 m
     (a near-tangent root with a small dF keeps going), or the bracket is narrower than 1e-13 m; returns
     the trace at each bracket's last point (so the caller reads every quantity from it)."""
-    a, b, fa = (np.array(v, dtype=float) for v in (a, b, fa))
+    a, b, fa = (np.asarray(v, dtype=float) for v in (a, b, fa))
     c = np.where(np.isfinite(start) & ((start - a) * (start - b) < 0), start, 0.5 * (a + b))
     previous = np.abs(b - a)
-    result = evaluate(c.copy(), None)
-    active, t = np.arange(a.size), result
+    t = result = evaluate(c, None)
+    active = None                       # indices of the brackets still refined (None: all)
     for _ in range(_REFINE_STEPS):
+        # the arrays a, b, fa, c, previous hold the active brackets only
         f = np.where(np.isfinite(t.F), t.F, 0.0)
-        ci, ai, bi, fai = c[active], a[active], b[active], fa[active]
-        same = np.sign(f) == np.sign(fai)
-        ai, bi = np.where(same, ci, ai), np.where(same, bi, ci)
-        fa[active] = np.where(same, f, fai)
-        a[active], b[active] = ai, bi
+        same = np.sign(f) == np.sign(fa)
+        a, b, fa = np.where(same, c, a), np.where(same, b, c), np.where(same, f, fa)
         with np.errstate(divide="ignore", invalid="ignore"):
             step = f / t.dF
-        going = ((np.abs(f) > tolerance) | ~(np.abs(step) <= _STEP_TOLERANCE)) & (np.abs(bi - ai) > 1e-13)
+        going = ((np.abs(f) > tolerance) | ~(np.abs(step) <= _STEP_TOLERANCE)) & (np.abs(b - a) > 1e-13)
         if not going.any():
             break
-        newton = ci - step
-        bisect = ~(np.isfinite(newton) & ((newton - ai) * (newton - bi) < 0) & (np.abs(step) < 0.5 * previous[active]))
-        nxt = np.where(bisect, 0.5 * (ai + bi), newton)
-        previous[active] = np.abs(nxt - ci)
-        active, nxt = active[going], nxt[going]
-        c[active] = nxt
-        t = evaluate(nxt, active)
-        for name in _Trace.__slots__:
-            getattr(result, name)[active] = getattr(t, name)
+        newton = c - step
+        bisect = ~(np.isfinite(newton) & ((newton - a) * (newton - b) < 0) & (np.abs(step) < 0.5 * previous))
+        nxt = np.where(bisect, 0.5 * (a + b), newton)
+        previous = np.abs(nxt - c)
+        if not going.all():
+            a, b, fa, previous, nxt = a[going], b[going], fa[going], previous[going], nxt[going]
+            active = np.nonzero(going)[0] if active is None else active[going]
+        c = nxt
+        t = evaluate(c, active)
+        if active is None:
+            result = t
+        else:
+            for name in _Trace.__slots__:
+                getattr(result, name)[active] = getattr(t, name)
     return result
