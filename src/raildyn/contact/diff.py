@@ -45,7 +45,11 @@ from .base import Configuration, ContactBackend, ContactPoints, columns, points_
 _REFINE_STEPS = 30          # Illinois steps (superlinear; 0.25 mm brackets shrink below 1e-12 m)
 _ROOT_TOLERANCE = 1e-9      # |F| at an accepted root (F is a slope, dimensionless)
 _STEP_TOLERANCE = 1e-11     # [m] Newton step below which a root with |F| within tolerance is final
+#: bump when DIFF's results change (it keys the cached DIFF-derived data, contact/cache.py);
+#: 2: roots beside the profiles' joins (_join_brackets)
+REVISION = 2
 _SAME_POINT = 1e-7          # [m] two roots closer than this are one (multiplicity)
+_JOIN_SAMPLES = 7           # samples of F over +-1.5 grid steps around each profile join
 _CHUNK = 512                # configurations per vectorized block (keeps the arrays in cache)
 _THREADS = min(os.cpu_count() or 1, 4)  # threads sharing the blocks of a large batch
 
@@ -216,6 +220,10 @@ class ScalarEquationBackend(ContactBackend):
     def __init__(self, pair, **options):
         super().__init__(pair, **options)
         self._grid = running_surface(pair, self.settings["grid_step"])
+        lo, hi = self._grid[0], self._grid[-1]
+        self._wheel_joins = np.array([y for y in pair.wheel_breakpoints if lo < y < hi])
+        self._rail_joins = np.array([y for y in pair.rail_breakpoints if pair.rail_domain[0] < y < pair.rail_domain[1]])
+        self._join_offsets = np.linspace(-1.5, 1.5, _JOIN_SAMPLES) * self.settings["grid_step"]
         self._profile = pair.wheel_radius(self._grid)
         r, dr, ddr = self._profile
         h = float(self._grid[1] - self._grid[0])
@@ -282,6 +290,10 @@ class Diff(ScalarEquationBackend):
         if zero_k.size:
             start = np.concatenate([start, y[zero_j]])
             k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([lo, zero_j]), np.concatenate([hi, zero_j])
+        a, b, fa = y[lo], y[hi], F[k, lo]
+        extra = self._join_brackets(config, R, global_index)
+        if extra is not None:
+            k, a, b, fa, start = (np.concatenate(both) for both in zip((k, a, b, fa, start), extra))
         index = global_index[k]
         rot = _Rotation(R[index])
         gy = config.lateral_displacement[index]
@@ -291,12 +303,41 @@ class Diff(ScalarEquationBackend):
             return reduced_equation(rot if which is None else rot.take(which), gy if which is None else gy[which],
                                     c, r, dr, self.pair, ddr, certain)
 
-        t = newton_in_brackets(evaluate, y[lo], y[hi], F[k, lo], start, 0.1 * _ROOT_TOLERANCE)
+        t = newton_in_brackets(evaluate, a, b, fa, start, 0.1 * _ROOT_TOLERANCE)
         # checks (1)-(4): valid traced root where F vanishes
         index, rot, t = _select(t.valid & (np.abs(t.F) <= _ROOT_TOLERANCE), index, rot, t)
         D_xx, D_xy, D_yy = difference_derivatives(rot, t)[2:]
         index, rot, t = _select((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0), index, rot, t)   # (5), eq (38)
         return _select(self._unique(index, t.x, t.y), index, rot, t) if index.size > 1 else (index, rot, t)
+
+    def _join_brackets(self, config: Configuration, R: np.ndarray, global_index):
+        """Brackets of roots next to the profiles' joins, which the grid can miss: where r'' or b''
+        jumps, F bends sharply, and a minimum of D beside the join and the maximum on its other
+        side can fall into one grid cell (no sign change there). F is sampled on _JOIN_SAMPLES
+        points over +-1.5 grid steps around each wheel join and around the wheel coordinate below
+        each rail join (y_w with Y(y_w) at the join, eq 35, for x_w = 0 and Q = r0).
+        Only windows with two sign changes or more (a hidden pair) are returned; a single one is
+        bracketed by the grid as well. Returns (rows, a, b, F(a), start) or None. (Measured on 20,000 pressed-in configurations
+        at the 0.25 mm grid: 33 minima of 50-60 um penetration missed, at the wheel's flank/root
+        join and the rail's R300/R80 join, before this.)"""
+        side = config.side
+        rot = _Rotation(R[global_index][:, None, None])
+        gy = config.lateral_displacement[global_index][:, None, None]
+        rail_joins = side * self._rail_joins[None, :, None]
+        below_rail = (rail_joins - gy + rot.r23 * self.pair.nominal_radius) / rot.r22
+        centres = np.concatenate([np.broadcast_to(side * self._wheel_joins[None, :, None],
+                                                  (global_index.size, self._wheel_joins.size, 1)), below_rail], axis=1)
+        ys = centres + self._join_offsets
+        r, dr, _ = self.pair.wheel_radius(ys)
+        F = reduced_equation(rot, gy, ys, r, dr, self.pair).F
+        change = np.sign(F[..., :-1]) * np.sign(F[..., 1:]) < 0
+        # a single sign change in a window is a root the grid brackets too; a hidden pair makes two
+        change &= (np.sum(change, axis=-1) >= 2)[..., None]
+        k, m, j = np.nonzero(change)
+        if k.size == 0:
+            return None
+        a, b, fa, fb = ys[k, m, j], ys[k, m, j + 1], F[k, m, j], F[k, m, j + 1]
+        return k, a, b, fa, a - fa * (b - a) / (fb - fa)
 
     def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
         """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
