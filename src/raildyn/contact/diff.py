@@ -291,7 +291,7 @@ class Diff(ScalarEquationBackend):
             start = np.concatenate([start, y[zero_j]])
             k, lo, hi = np.concatenate([k, zero_k]), np.concatenate([lo, zero_j]), np.concatenate([hi, zero_j])
         a, b, fa = y[lo], y[hi], F[k, lo]
-        extra = self._join_brackets(config, R, global_index)
+        extra = self._join_brackets(config, R, global_index, y, F)
         if extra is not None:
             k, a, b, fa, start = (np.concatenate(both) for both in zip((k, a, b, fa, start), extra))
         index = global_index[k]
@@ -310,34 +310,50 @@ class Diff(ScalarEquationBackend):
         index, rot, t = _select((D_xx > 0) & (D_xx * D_yy - D_xy**2 > 0), index, rot, t)   # (5), eq (38)
         return _select(self._unique(index, t.x, t.y), index, rot, t) if index.size > 1 else (index, rot, t)
 
-    def _join_brackets(self, config: Configuration, R: np.ndarray, global_index):
+    def _join_brackets(self, config: Configuration, R: np.ndarray, global_index, y, F):
         """Brackets of roots next to the profiles' joins, which the grid can miss: where r'' or b''
         jumps, F bends sharply, and a minimum of D beside the join and the maximum on its other
-        side can fall into one grid cell (no sign change there). F is sampled on _JOIN_SAMPLES
-        points over +-1.5 grid steps around each wheel join and around the wheel coordinate below
-        each rail join (y_w with Y(y_w) at the join, eq 35, for x_w = 0 and Q = r0).
-        Only windows with two sign changes or more (a hidden pair) are returned; a single one is
-        bracketed by the grid as well. Returns (rows, a, b, F(a), start) or None. (Measured on 20,000 pressed-in configurations
+        side can fall into one grid cell (no sign change there). Such a hidden pair leaves a
+        turning point (a local extremum of one sign, smaller than the steps beside it) in the grid
+        values of F (``F`` on ``y``);
+        where one lies within two cells of a wheel join, or of the wheel coordinate below a rail
+        join (y_w with Y(y_w) at the join, eq 35, for x_w = 0 and Q = r0), F is sampled on
+        _JOIN_SAMPLES points over +-1.5 grid steps around it. Windows with two sign changes or
+        more (a hidden pair) give brackets; a single one is bracketed by the grid as well.
+        Returns (rows, a, b, F(a), start) or None. (Measured on 20,000 pressed-in configurations
         at the 0.25 mm grid: 33 minima of 50-60 um penetration missed, at the wheel's flank/root
-        join and the rail's R300/R80 join, before this.)"""
+        join and the rail's R300/R80 join, before this; none after.)"""
         side = config.side
-        rot = _Rotation(R[global_index][:, None, None])
-        gy = config.lateral_displacement[global_index][:, None, None]
-        rail_joins = side * self._rail_joins[None, :, None]
-        below_rail = (rail_joins - gy + rot.r23 * self.pair.nominal_radius) / rot.r22
-        centres = np.concatenate([np.broadcast_to(side * self._wheel_joins[None, :, None],
-                                                  (global_index.size, self._wheel_joins.size, 1)), below_rail], axis=1)
-        ys = centres + self._join_offsets
-        r, dr, _ = self.pair.wheel_radius(ys)
-        F = reduced_equation(rot, gy, ys, r, dr, self.pair).F
-        change = np.sign(F[..., :-1]) * np.sign(F[..., 1:]) < 0
-        # a single sign change in a window is a root the grid brackets too; a hidden pair makes two
-        change &= (np.sum(change, axis=-1) >= 2)[..., None]
-        k, m, j = np.nonzero(change)
+        f0, f1, f2 = F[:, :-2], F[:, 1:-1], F[:, 2:]
+        turning = np.zeros(F.shape, dtype=bool)
+        turning[:, 1:-1] = (((f1 - f0) * (f2 - f1) < 0.0) & (f0 * f1 > 0.0) & (f1 * f2 > 0.0)
+                            & (np.abs(f1) < np.abs(f1 - f0) + np.abs(f2 - f1)))   # F could reach 0 nearby
+        rows = np.nonzero(turning.any(axis=1))[0]
+        if rows.size == 0:
+            return None
+        rot = _Rotation(R[global_index[rows]][:, None])
+        gy = config.lateral_displacement[global_index[rows]][:, None]
+        below_rail = (side * self._rail_joins[None, :] - gy + rot.r23 * self.pair.nominal_radius) / rot.r22
+        centres = np.concatenate([np.broadcast_to(side * self._wheel_joins, (rows.size, self._wheel_joins.size)),
+                                  below_rail], axis=1)                                    # (rows, joins)
+        node = np.clip(np.searchsorted(side * y, side * centres), 0, y.size - 1)
+        near = np.zeros(centres.shape, dtype=bool)
+        for offset in range(-2, 3):
+            near |= np.take_along_axis(turning[rows], np.clip(node + offset, 0, y.size - 1), axis=1)
+        k, m = np.nonzero(near)
         if k.size == 0:
             return None
-        a, b, fa, fb = ys[k, m, j], ys[k, m, j + 1], F[k, m, j], F[k, m, j + 1]
-        return k, a, b, fa, a - fa * (b - a) / (fb - fa)
+        ys = centres[k, m][:, None] + self._join_offsets
+        r, dr, _ = self.pair.wheel_radius(ys)
+        Fs = reduced_equation(rot.take(k), gy[k], ys, r, dr, self.pair).F
+        change = np.sign(Fs[:, :-1]) * np.sign(Fs[:, 1:]) < 0
+        # a single sign change in a window is a root the grid brackets too; a hidden pair makes two
+        change &= (np.sum(change, axis=-1) >= 2)[:, None]
+        w, j = np.nonzero(change)
+        if w.size == 0:
+            return None
+        a, b, fa, fb = ys[w, j], ys[w, j + 1], Fs[w, j], Fs[w, j + 1]
+        return rows[k[w]], a, b, fa, a - fa * (b - a) / (fb - fa)
 
     def window(self, rot: _Rotation, gy, side: float) -> tuple[slice, bool]:
         """The grid columns whose rail point Y (eq 35) can lie on the rail for some configuration
