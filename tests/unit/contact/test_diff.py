@@ -8,6 +8,7 @@ from scipy.optimize import minimize
 
 from raildyn import ContactError, OptionError
 from raildyn.contact import WheelRailPair, detect, get_backend
+from raildyn.contact.metrics import touching_height
 
 MM = 1e-3
 PAIRS = {1 / 40: WheelRailPair(laying_angle=1 / 40), 1 / 20: WheelRailPair(laying_angle=1 / 20)}
@@ -192,3 +193,20 @@ def test_bad_inputs_are_refused_or_give_no_contact():
         detect("DIF", pair, 0.0, 0.0, 0.0)
     # a wheelset shifted beyond the rail (derailed) has no contact point: an explicit empty list
     assert detect("DIFF", pair, 0.2, 0.0, 0.0) == []
+
+
+@pytest.mark.parametrize("laying_angle", [1 / 40, 1 / 20])
+def test_no_minimum_hides_inside_a_grid_cell(laying_angle):
+    # a grid 16 times finer finds the same minima of wheelsets pressed 80 um into the rails,
+    # including the shallow second minima beside the profiles' joins (S1002's flank/root join,
+    # UIC60's R300/R80 join) that a minimum and a maximum sharing one 0.25 mm cell used to hide
+    pair = PAIRS[laying_angle]
+    rng = np.random.default_rng(5)
+    n = 4000
+    gy, yaw, roll = rng.uniform(-8 * MM, 8 * MM, n), rng.uniform(-0.012, 0.012, n), rng.uniform(-0.003, 0.003, n)
+    default = get_backend("DIFF")(pair)
+    fine = get_backend("DIFF")(pair, grid_step=default.settings["grid_step"] / 16)
+    gz = touching_height(fine.find(gy, yaw, roll), yaw, roll) - 80e-6
+    found, reference = default.find(gy, yaw, roll, gz), fine.find(gy, yaw, roll, gz)
+    assert np.array_equal(found.counts(), reference.counts())
+    assert np.max(np.abs(found.wheel - reference.wheel)) < 1e-9
