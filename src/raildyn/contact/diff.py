@@ -220,10 +220,6 @@ class ScalarEquationBackend(ContactBackend):
     def __init__(self, pair, **options):
         super().__init__(pair, **options)
         self._grid = running_surface(pair, self.settings["grid_step"])
-        lo, hi = self._grid[0], self._grid[-1]
-        self._wheel_joins = np.array([y for y in pair.wheel_breakpoints if lo < y < hi])
-        self._rail_joins = np.array([y for y in pair.rail_breakpoints if pair.rail_domain[0] < y < pair.rail_domain[1]])
-        self._join_offsets = np.linspace(-1.5, 1.5, _JOIN_SAMPLES) * self.settings["grid_step"]
         self._profile = pair.wheel_radius(self._grid)
         r, dr, ddr = self._profile
         h = float(self._grid[1] - self._grid[0])
@@ -247,6 +243,13 @@ class Diff(ScalarEquationBackend):
     """DIFF: minima of the wheel-rail difference, by the scalar eq (47) (paper section 3.2)."""
 
     name = "DIFF"
+
+    def __init__(self, pair, **options):
+        super().__init__(pair, **options)
+        lo, hi = self._grid[0], self._grid[-1]
+        self._wheel_joins = np.array([y for y in pair.wheel_breakpoints if lo < y < hi])
+        self._rail_joins = np.array([y for y in pair.rail_breakpoints if pair.rail_domain[0] < y < pair.rail_domain[1]])
+        self._join_offsets = np.linspace(-1.5, 1.5, _JOIN_SAMPLES) * self.settings["grid_step"]
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
         R = config.rotation()
