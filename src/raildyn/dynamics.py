@@ -15,8 +15,8 @@ relaxes with the time constant I_y V / (2 f_11 r0^2), about 0.2 ms at 40 km/h, t
 than any motion of interest; as a degree of freedom it is the stiffest of the model (eigenvalue
 -5155 1/s on the Manchester Wagon) and limits an explicit method's step to 0.6 ms, quasi-static
 the contact bounce (1500 rad/s) allows about 2 ms. The balance is solved by two secant steps on
-the creep moment, which is monotone in the spin (``_balance_spin``). The car body's x is held at 0: the vehicle is
-moved along the track at the constant speed V through it.
+the creep moment, which is monotone in the spin (``_balance_spin``). The car body's x is held at
+0: the vehicle is moved along the track at the constant speed V through it.
 
 Kinematics are exact in the track geometry (positions of attachment points in the fixed frame,
 from each body's own frame), so a rigid car body on a curve sits on the chord between its bogies
@@ -401,11 +401,12 @@ class VehicleModel:
         w = self.a.wheelsets.size
         per_wheelset = np.zeros((wheelset.size, w))
         per_wheelset[np.arange(wheelset.size), wheelset] = 1.0
+        # the normal forces' share does not depend on the spin: once, not in every trial
+        fixed = np.einsum("ki,ki->k", axle, cross(arm, f_normal)) @ per_wheelset + axle_moment
 
         def moment(delta):
             f_creep, mz = creep_forces(delta)
-            m = np.einsum("ki,...ki->...k", axle, cross(arm, f_normal + f_creep) + mz[..., None] * normal)
-            return m @ per_wheelset + axle_moment
+            return np.einsum("ki,...ki->...k", axle, cross(arm, f_creep) + mz[..., None] * normal) @ per_wheelset + fixed
 
         limit = _SPIN_SLIP_LIMIT * self.speed / self.a.radius
         x0, x1 = np.zeros(w), np.full(w, _SPIN_PROBE)

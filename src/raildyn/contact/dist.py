@@ -274,12 +274,15 @@ class Dist(ScalarEquationBackend):
         # Such a point lies between two others of its wheel and D's Hessian (eq 38) is not
         # positive there; an outer point keeps its place even so (a flank contact, displaced from
         # DIFF's by ~tan(70 deg) p along the flank, can see an indefinite D)
-        D_xx, D_xy, D_yy = difference_derivatives(*trace_at(self.pair, R[index], config.lateral_displacement[index],
-                                                            x, roots))[2:]
         same = index[1:] == index[:-1]
         inner = np.zeros(index.shape, dtype=bool)
         inner[1:-1] = same[:-1] & same[1:]
-        keep &= ~(inner & ~((D_xx > 0.0) & (D_xx * D_yy - D_xy**2 > 0.0)))
+        inner = np.nonzero(inner)[0]
+        if inner.size:
+            D_xx, D_xy, D_yy = difference_derivatives(*trace_at(self.pair, R[index[inner]],
+                                                                config.lateral_displacement[index[inner]],
+                                                                x[inner], roots[inner]))[2:]
+            keep[inner] &= (D_xx > 0.0) & (D_xx * D_yy - D_xy**2 > 0.0)
         return index[keep], x[keep], roots[keep], penetration[keep]
 
     def _roots(self, config, R, global_index, y, values, residual):
