@@ -40,8 +40,10 @@ the frame axes in which w is written, all of order (V kappa)^2 or V kappa times 
 (V kappa < 0.06 rad/s on R = 190 m at 40 km/h, against body motions of 1-10 Hz).
 
 Wheel-rail forces: each wheel's contact points come from the chosen contact backend (right wheels
-from the left-wheel search by the symmetry of section 3.1.1: rotating by pi about k_r). At every
-point: Hertz normal force N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
+from the left-wheel search by the symmetry of section 3.1.1: rotating by pi about k_r); with
+``patches`` "region" (default) the points of one connected region of interpenetration are merged
+into its deepest (contact/patches.py), so that every method gives a conformal flange root one
+contact. At every point: Hertz normal force N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
 the contact ellipse, creepages of the wheel material point against the rail, and the creep model's
 forces, summed over the points of each wheel.
 """
@@ -53,6 +55,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .contact import backend_for
+from .contact.base import make_configuration
+from .contact.patches import region_contacts
 from .contact.creep import creepages, get_creep_model
 from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_contact, hertz_stiffness, normal_force, relative_curvatures
 from .errors import ContactError, OptionError
@@ -175,10 +179,15 @@ class WheelRailSettings:
     normal_damping: float = 10.0
     #: "quasi-static" or "dynamic": how the wheelsets' spin perturbation is found (module docstring)
     wheelset_spin: str = "quasi-static"
+    #: "region": one contact per connected region of interpenetration of each wheel, at its deepest
+    #: point (contact/patches.py); "point": one contact per point the method finds (the paper's)
+    patches: str = "region"
 
 
 #: the allowed values of WheelRailSettings.wheelset_spin
 SPIN_MODELS = ("quasi-static", "dynamic")
+#: the allowed values of WheelRailSettings.patches
+PATCH_MODELS = ("region", "point")
 #: [rad/s] the first secant step of the quasi-static spin balance (spin perturbations on curves
 #: are V dr / (2 r0^2) ~ 0.1 rad/s)
 _SPIN_PROBE = 0.01
@@ -221,10 +230,15 @@ class VehicleModel:
         if wheel_rail.wheelset_spin not in SPIN_MODELS:
             raise OptionError(f"{wheel_rail.wheelset_spin!r} is not recognized in option 'wheelset_spin'. "
                               f"Possible values are {list(SPIN_MODELS)}")
+        if wheel_rail.patches not in PATCH_MODELS:
+            raise OptionError(f"{wheel_rail.patches!r} is not recognized in option 'patches'. "
+                              f"Possible values are {list(PATCH_MODELS)}")
         #: number of spin states: one per wheelset if the spin is a degree of freedom, else none
         self.spin_states = assembly.wheelsets.size if wheel_rail.wheelset_spin == "dynamic" else 0
         self.creep_enabled = True
         self.evaluations = 0
+        #: contact points merged into a deeper point of their region, over all evaluations
+        self.merged_points = 0
 
     # ------------------------------------------------------------------ state layout
     @property
@@ -333,7 +347,11 @@ class VehicleModel:
         gy, gz = q[ws, 1], a.height[ws] + q[ws, 2]
         yaw, roll = q[ws, 5], q[ws, 3]
         # right wheels by the symmetry of section 3.1.1: the left-wheel search of the mirrored wheelset
-        points = self.backend.find(np.r_[gy, -gy], np.r_[yaw, yaw], np.r_[roll, -roll], np.r_[gz, gz], side="left")
+        config = make_configuration(np.r_[gy, -gy], np.r_[yaw, yaw], np.r_[roll, -roll], np.r_[gz, gz], "left")
+        points = self.backend.find(config.lateral_displacement, config.yaw, config.roll, config.vertical_position)
+        if wr.patches == "region":
+            points, merged = region_contacts(wr.pair, config, points)
+            self.merged_points += merged
         mirror = np.where(points.config >= w, -1.0, 1.0)
         wheelset = points.config % w
         flip = np.stack([mirror, mirror, np.ones_like(mirror)], -1)

@@ -29,6 +29,9 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
       wheelset_spin: quasi-static
                               # quasi-static (moments about the axle balance) or dynamic (a degree
                               # of freedom); default quasi-static (dynamics.py explains)
+      patches: region         # region (one contact per connected region of interpenetration of a
+                              # wheel, at its deepest point) or point (one per contact point the
+                              # method finds); default region (contact/patches.py explains)
     run:                      # required: exactly one of duration and distance
       duration: 19 s          # simulated time, at least the integrator's first step (0.01 ms)
       distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed, as above)
@@ -137,6 +140,7 @@ class Scenario:
     poisson: float
     normal_damping: float
     wheelset_spin: str
+    patches: str
     pair: Any
     solver: Any = None
     derailment: Any = None
@@ -159,7 +163,7 @@ class Scenario:
                         "laying_angle [rad]": self.track.laying_angle, "gauge [m]": self.track.gauge,
                         "nominal_radius [m]": self.pair.nominal_radius, "youngs_modulus [Pa]": self.youngs_modulus,
                         "poisson": self.poisson, "normal_damping [s/m]": self.normal_damping,
-                        "wheelset_spin": self.wheelset_spin},
+                        "wheelset_spin": self.wheelset_spin, "patches": self.patches},
             "solver": dataclasses.asdict(self.solver),
             "derailment": dataclasses.asdict(self.derailment),
             "outputs": {"folder": str(self.output_folder)},
@@ -243,7 +247,7 @@ def _within(section: Section, key: str, value: float | None, low: float, high: f
 def _read_contact(top: Section, source: Path) -> dict:
     from .contact import backend_names
     from .contact.creep import CREEP_MODELS
-    from .dynamics import SPIN_MODELS, WheelRailSettings
+    from .dynamics import PATCH_MODELS, SPIN_MODELS, WheelRailSettings
     from .profiles import load_wheel
 
     defaults = _defaults(WheelRailSettings)
@@ -257,6 +261,7 @@ def _read_contact(top: Section, source: Path) -> dict:
                                   *YOUNGS_MODULUS_RANGE, "[1 GPa, 10000 GPa]"),
         "poisson": _bounded(section, "poisson", defaults["poisson"], 0.0, 0.5, high_open=True),
         "wheelset_spin": section.choice("wheelset_spin", SPIN_MODELS, defaults["wheelset_spin"]),
+        "patches": section.choice("patches", PATCH_MODELS, defaults["patches"]),
     }
     values["normal_damping"] = _within(section, "normal_damping",
                                        section.quantity("normal_damping", "inverse speed", defaults["normal_damping"],
@@ -531,7 +536,8 @@ class Simulation:
         settings = WheelRailSettings(pair=scenario.pair, contact_method=self.contact_method,
                                      creep_model=self.creep_model, friction=scenario.friction,
                                      youngs_modulus=scenario.youngs_modulus, poisson=scenario.poisson,
-                                     normal_damping=scenario.normal_damping, wheelset_spin=scenario.wheelset_spin)
+                                     normal_damping=scenario.normal_damping, wheelset_spin=scenario.wheelset_spin,
+                                     patches=scenario.patches)
         try:
             results = simulate(Assembly.from_vehicle(scenario.vehicle), scenario.track, settings, scenario.speed,
                                scenario.duration, scenario.start, scenario.solver, scenario.derailment,

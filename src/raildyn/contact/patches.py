@@ -1,0 +1,158 @@
+"""Contact patches: the Hertz contacts of a wheel from the regions where it interpenetrates the rail.
+
+A contact-point method returns the stationary points of its own distance function: DIFF the minima
+of the vertical difference D (eq 34), DIST the extrema of the distance along the common normal
+(eq 32). On a tread these are the same points. On S1002's conformal flange root over UIC60 they are
+not: the surfaces' lateral radii are close there, the gap is nearly flat over several millimetres,
+and the profiles' joins (S1002's flank/root join at 711.57 mm from the axis) bend it. DIFF then
+may find a flank point beside the join and no root point, or both, while DIST finds the root
+point, or both; the normal indentations of the two points differ by up to a factor
+of two, because D, measured vertically, is deepest on the steep (70 deg) flank. On 20,000 pressed
+flange configurations the methods' sums of p^1.5 (Hertz loads) differ by 3.6 % RMS and up to 28 %;
+in the S-curve run their wheel forces differ by 25 %.
+
+A wheel's contacts are therefore taken from the regions where it lies inside the rail (the
+multi-point and semi-Hertzian methods define patches this way: Kik and Piotrowski, Proc. 2nd Mini
+Conf. on Contact Mechanics, Budapest 1996; Ayasse and Chollet, Vehicle System Dynamics 43, 2005),
+and from the normal interpenetration at each of their wheel points,
+
+    g(y_w) = -D(x(y_w), y_w) / sqrt(1 + b'^2)        (eqs 50-53 at every wheel point),
+
+x(y_w) the x_w of least D (eq 46, DIFF's trace). The method's points only say where the regions
+are; :func:`region_contacts` gives each region its contacts:
+
+1. g is sampled every 0.5 mm over +-12 mm of y_w around each point, on one lattice for all points
+   (a conformal flange region spans about 7 mm, a tread region up to 18 mm); the run of samples
+   with g > 0 around the point is its region, as far as the samples reach. A point inside the
+   whole run of the point before it (the same region, found twice) is dropped.
+2. The local maxima of g in the region are its humps. Two neighbouring humps with a saddle deeper
+   than ``SADDLE`` = 0.98 times the lower of them are one, the deeper: such a hump is a wiggle of
+   the gap at a profile join, not a patch of its own (DIFF finds a minimum of D at 742.65 mm on
+   S1002 over UIC60 that is a 0.2 um step of the gap where two profile sections meet, with g
+   rising on beyond it).
+3. Each hump is one Hertz contact, at the maximum of g refined on samples 20 times closer and by
+   the vertex of the parabola through the best of them and its neighbours. A hump reached from
+   two points (their samples overlap) is counted once.
+
+The contacts are those of the paper's DIST, local maxima of the normal interpenetration, with the
+regions searched whole: a tread and a flange contact with a gap between them stay two contacts, and
+so do the two tread humps of S1002 on UIC60 near the centred position (8.5-11.5 mm apart, saddles
+at 0.8-0.98 of the lower hump's depth). On a tread the maximum of g lies near D's minimum
+(g' = -D (cos theta)' there, theta the contact angle): a single tread contact keeps its
+penetration within 1e-4 and moves by less than 20 um. Because the samples lie on one lattice, the contacts do not depend on which points of a
+region the method found: DIFF's and DIST's points give the same contacts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import Configuration, ContactPoints, points_from_minima
+from .diff import _Rotation, reduced_equation
+
+#: [m] spacing and half-width of the samples of g around each point (step 1)
+STEP, REACH = 0.5e-3, 12.0e-3
+#: humps of one region whose saddle is deeper than this share of the lower one are one (step 2)
+SADDLE = 0.98
+#: the refinement's samples are this many times closer (step 3)
+REFINE = 20
+
+
+def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple[ContactPoints, int]:
+    """The Hertz contacts of the regions of interpenetration that ``points`` lie in (module
+    docstring, steps 1-3). ``config`` must have a vertical position (Gz) and be the one the points
+    were found for. Returns the contacts, ordered by configuration and |y_r| like every backend's,
+    and the number of points less than found (negative if the regions have more humps)."""
+    if points.size == 0 or config.vertical_position is None:
+        return points, 0
+    R = config.rotation()
+    offsets = np.arange(-REACH, REACH + 0.5 * STEP, STEP)
+    centre, m = offsets.size // 2, offsets.size
+    lo, hi = np.sort(config.side * np.array(pair.wheel_domain))  # the side's wheel
+    # on one lattice for every point: the points of one region, whichever method found them, see
+    # the same samples
+    y = np.clip(np.round(points.wheel[:, 1, None] / STEP) * STEP + offsets, lo, hi)  # (k, m)
+    g, _ = _interpenetration(pair, config, R, points.config, y)
+    # step 1: the run of samples inside the rail around each point's own sample
+    outside = g <= 0.0
+    outside[:, centre] = False
+    samples = np.arange(m)
+    first = np.where(outside[:, :centre], samples[:centre], -1).max(axis=1) + 1
+    end = np.where(outside[:, centre + 1:], samples[centre + 1:], m).min(axis=1)
+    start_y, end_y = y[np.arange(points.size), first], y[np.arange(points.size), end - 1]
+    whole = (first > 0) & (end < m)  # the run ends inside the samples on both sides
+    inside_previous = np.r_[False, (points.config[1:] == points.config[:-1]) & whole[:-1]
+                            & (points.wheel[1:, 1] >= np.minimum(start_y, end_y)[:-1])
+                            & (points.wheel[1:, 1] <= np.maximum(start_y, end_y)[:-1])]
+    run = np.where((samples >= first[:, None]) & (samples < end[:, None]) & ~inside_previous[:, None], g, -np.inf)
+    # step 2: the humps, the run's samples higher than both neighbours (outside the run is lower)
+    # (a run cut by the window's end rises there: no hump, unless the wheel ends there too)
+    padded = np.pad(run, ((0, 0), (1, 1)), constant_values=-np.inf)
+    hump = (run > padded[:, :-2]) & (run >= padded[:, 2:]) & np.isfinite(run)
+    hump[:, [0, -1]] &= (y[:, [0, -1]] == lo) | (y[:, [0, -1]] == hi)
+    seed, sample = _merge_shallow(run, *np.nonzero(hump))
+    # step 3: the largest of REFINE + 1 samples spanning the cells on either side of each hump,
+    # moved to the vertex of the parabola through it and its neighbours
+    index = points.config[seed]
+    near = y[seed, sample, None] + np.linspace(-1.0, 1.0, REFINE + 1) * STEP
+    g_near, x_near = _interpenetration(pair, config, R, index, near)
+    y_best = _peak(near, g_near, 2.0 * STEP / REFINE)
+    # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
+    rows = np.arange(seed.size)
+    cell = np.clip(np.floor((y_best - near[:, 0]) / (near[:, 1] - near[:, 0])).astype(int), 0, REFINE - 1)
+    weight = (y_best - near[rows, cell]) / (near[rows, cell + 1] - near[rows, cell])
+    x_best = (1.0 - weight) * x_near[rows, cell] + weight * x_near[rows, cell + 1]
+    # a hump found from two points of its region is one (distinct humps are a saddle apart)
+    order = np.lexsort((y_best, index))
+    again = np.r_[False, (index[order][1:] == index[order][:-1]) & (np.diff(y_best[order]) < STEP)]
+    keep = order[~again]
+    contacts = points_from_minima(pair, config, index[keep], x_best[keep], y_best[keep], R)
+    return contacts, points.size - contacts.size
+
+
+def _merge_shallow(run, seed, sample):
+    """The humps (rows ``seed``, columns ``sample``, in row-major order) of the samples ``run``
+    (k, m) with each pair of neighbours whose saddle is deeper than SADDLE times the lower one
+    replaced by the higher (step 2)."""
+    keep = np.ones(seed.size, dtype=bool)
+    last = -1  # the hump kept before the current one, in the same row
+    for i in range(seed.size):
+        if last < 0 or seed[last] != seed[i]:
+            last = i
+            continue
+        row = run[seed[i]]
+        lower = min(row[sample[last]], row[sample[i]])
+        if row[sample[last]:sample[i] + 1].min() >= SADDLE * lower:
+            if row[sample[i]] > row[sample[last]]:
+                keep[last], last = False, i
+            else:
+                keep[i] = False
+        else:
+            last = i
+    return seed[keep], sample[keep]
+
+
+def _peak(y, g, step) -> np.ndarray:
+    """For rows of samples g at equally spaced y (k, m) [m]: the y of the largest sample, moved to
+    the vertex of the parabola through it and its two neighbours where they are finite (the vertex
+    then lies within half a step of it)."""
+    rows, best = np.arange(y.shape[0]), np.argmax(g, axis=1)
+    inner = (best > 0) & (best < y.shape[1] - 1)
+    before, at, after = g[rows, np.maximum(best - 1, 0)], g[rows, best], g[rows, np.minimum(best + 1, y.shape[1] - 1)]
+    usable = inner & np.isfinite(before) & np.isfinite(after)
+    bend = np.where(usable, before - 2.0 * at + after, 0.0)
+    usable &= bend < 0.0
+    shift = 0.5 * (np.where(usable, before, 0.0) - np.where(usable, after, 0.0)) / np.where(usable, bend, -1.0)
+    return y[rows, best] + np.where(usable, shift, 0.0) * step
+
+
+def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndarray, np.ndarray]:
+    """g(y) = -D / sqrt(1 + b'^2) [m] (eqs 50-53) at wheel coordinates y_w (k, m) [m] of the
+    configurations ``index`` (k,), on the x_w of least D there (the root of eq 46 that DIFF traces,
+    dD/dx = 0), and that x_w; g is -inf where that x_w does not exist."""
+    r, dr, ddr = pair.wheel_radius(y)
+    rot = _Rotation(R[index][:, None])
+    t = reduced_equation(rot, config.lateral_displacement[index, None], y, r, dr, pair, ddr)
+    gap = rot.r32 * y - rot.r33 * t.Q - t.b + config.vertical_position[index, None]   # D, eq (39)
+    g = -gap / np.sqrt(1.0 + t.db**2)
+    return np.where(t.valid & np.isfinite(g), g, -np.inf), t.x

@@ -1,0 +1,132 @@
+"""Contact patches (contact/patches.py): one Hertz contact per hump of normal interpenetration in
+each region where a wheel lies inside its rail, checked against a brute-force search written out
+again from the profiles, against the unchanged single tread contacts, and as the place where DIFF
+and DIST agree."""
+
+import numpy as np
+import pytest
+
+from raildyn.contact import WheelRailPair, get_backend
+from raildyn.contact.base import make_configuration, rotation_matrix
+from raildyn.contact.patches import region_contacts
+
+MM = 1e-3
+PAIR = WheelRailPair(laying_angle=1 / 40)
+
+
+def pressed(backend, gy, yaw, roll, depth):
+    """Gz pressing each configuration ``depth`` [m] below the height where it just touches."""
+    touch = backend.find(gy, yaw, roll, None)
+    first = touch.penetration == 0.0
+    k = touch.config[first]
+    R = rotation_matrix(yaw[k], roll[k])
+    gz = np.full(gy.size, np.nan)
+    gz[k] = touch.rail[first, 2] - np.einsum("kj,kj->k", R[:, 2], touch.wheel[first])
+    assert np.isfinite(gz).all()
+    return gz - depth
+
+
+def humps(gy, yaw, roll, gz):
+    """Brute force, written out again from the profiles: the normal interpenetration
+    g = -D / sqrt(1 + b'^2) at the least D over x_w (a 0.1 mm grid of x_w over +-15 mm refined by a parabola),
+    every 25 um of y_w from the flange tip; in each run of y_w where g > 0, its local maxima, neighbours whose saddle
+    is within 2 % of the lower one taken as one (the deeper). Returns the maxima's depths."""
+    R = rotation_matrix(yaw, roll)
+    y = np.arange(*PAIR.wheel_domain, 25e-6)
+    y = y[np.argmax(PAIR.wheel_radius(y)[0]):, None]           # the running surface: from the flange tip
+    x = np.arange(-15 * MM, 15 * MM, 0.1 * MM)[None, :]
+    r = PAIR.wheel_radius(y)[0]
+    wheel = np.stack(np.broadcast_arrays(x, y, -np.sqrt(r**2 - x**2)), -1)     # eq (9)
+    p = wheel @ R.T + np.array([0.0, gy, gz])
+    b, db, _ = PAIR.rail_height(p[..., 1])
+    gap = np.where(np.isfinite(b), p[..., 2] - b, np.inf)
+    least_at = np.argmin(gap, axis=1)
+    j = np.clip(least_at, 1, x.size - 2)
+    rows = np.arange(y.size)
+    lo, mid, hi = gap[rows, j - 1], gap[rows, j], gap[rows, j + 1]
+    with np.errstate(invalid="ignore"):                                        # rows off the rail
+        vertex = mid - (hi - lo) ** 2 / (8 * (hi - 2 * mid + lo))              # parabola's vertex
+    least = np.where(j == least_at, vertex, gap[rows, least_at])
+    g = -least / np.sqrt(1 + db[rows, j] ** 2)
+    inside = np.isfinite(g) & (g > 0)
+    edges = np.flatnonzero(np.diff(np.r_[0, inside.astype(int), 0]))
+    found = []
+    for a, b in zip(edges[::2], edges[1::2]):
+        run = np.r_[-np.inf, g[a:b], -np.inf]
+        peaks = [i for i in range(1, run.size - 1) if run[i] > run[i - 1] and run[i] >= run[i + 1]]
+        kept = [peaks[0]]
+        for i in peaks[1:]:
+            if run[kept[-1]:i + 1].min() >= 0.98 * min(run[kept[-1]], run[i]):
+                kept[-1] = max(kept[-1], i, key=lambda k: run[k])
+            else:
+                kept.append(i)
+        found += [run[i] for i in kept]
+    return sorted(found)
+
+
+def test_each_hump_of_interpenetration_is_one_contact_at_its_depth():
+    # flange-root, flank and tread contacts, yawed and rolled, pressed 20-120 um: the contacts of a
+    # wheel are the humps of its regions, each with the hump's normal interpenetration. Of a pool of
+    # configurations, the brute force checks six with one contact and six with two or more
+    rng = np.random.default_rng(7)
+    n = 400
+    gy = np.r_[rng.uniform(6.0 * MM, 8.5 * MM, n // 2), rng.uniform(0.0, 2 * MM, n // 2)]
+    yaw, roll = rng.uniform(-5e-3, 5e-3, n), rng.uniform(-2e-3, 2e-3, n)
+    diff = get_backend("DIFF")(PAIR)
+    gz = pressed(diff, gy, yaw, roll, rng.uniform(20e-6, 120e-6, n))
+    config = make_configuration(gy, yaw, roll, gz, "left")
+    contacts, _ = region_contacts(PAIR, config, diff.find(gy, yaw, roll, gz))
+    count = contacts.counts()
+    chosen = np.r_[np.flatnonzero(count == 1)[:3], np.flatnonzero(count == 1)[-3:], np.flatnonzero(count > 1)[:6]]
+    assert chosen.size == 12
+    for k in chosen:
+        expected = humps(gy[k], yaw[k], roll[k], gz[k])
+        found = np.sort(contacts.penetration[contacts.config == k])
+        assert found.size == len(expected), (k, found, expected)
+        np.testing.assert_allclose(found, expected, rtol=2e-3, atol=0.02e-6)
+
+
+def test_single_tread_contacts_are_unchanged():
+    # on the tread the surfaces are far from conformal, and the largest normal interpenetration
+    # lies within 20 um of D's minimum (g' = -D (cos theta)' there, and g is flat at its top)
+    rng = np.random.default_rng(3)
+    n = 300
+    gy, yaw, roll = rng.uniform(-3 * MM, 3 * MM, n), rng.uniform(-5e-3, 5e-3, n), rng.uniform(-2e-3, 2e-3, n)
+    diff = get_backend("DIFF")(PAIR)
+    gz = pressed(diff, gy, yaw, roll, rng.uniform(10e-6, 100e-6, n))
+    points = diff.find(gy, yaw, roll, gz)
+    contacts, _ = region_contacts(PAIR, make_configuration(gy, yaw, roll, gz, "left"), points)
+    single = np.flatnonzero(points.counts() == 1)
+    assert single.size > n / 2
+    before, after = np.isin(points.config, single), np.isin(contacts.config, single)
+    np.testing.assert_array_equal(contacts.config[after], points.config[before])
+    np.testing.assert_allclose(contacts.penetration[after], points.penetration[before], rtol=1e-4)
+    assert np.max(np.abs(contacts.rail[after] - points.rail[before])) < 25e-6  # measured: 19 um
+    assert np.all(contacts.counts() <= points.counts())
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_diff_and_dist_give_the_same_contacts(side):
+    # the conformal flange root, where DIFF finds a flank point and DIST a root point (or DIFF two
+    # and DIST one): as regions, both give the same contacts
+    rng = np.random.default_rng(11)
+    n = 3000
+    sign = 1.0 if side == "left" else -1.0
+    gy = sign * rng.uniform(5 * MM, 9 * MM, n)
+    yaw, roll = rng.uniform(-10e-3, 10e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    diff, dist = get_backend("DIFF")(PAIR), get_backend("DIST")(PAIR)
+    touch = diff.find(gy, yaw, roll, None, side=side)
+    first = touch.penetration == 0.0
+    k = touch.config[first]
+    gz = np.full(n, np.nan)
+    gz[k] = touch.rail[first, 2] - np.einsum("kj,kj->k", rotation_matrix(yaw[k], roll[k])[:, 2], touch.wheel[first])
+    gz -= rng.uniform(20e-6, 150e-6, n)
+    config = make_configuration(gy, yaw, roll, gz, side)
+    by_diff, by_dist = diff.find(gy, yaw, roll, gz, side), dist.find(gy, yaw, roll, gz, side)
+    assert np.any(by_diff.counts() != by_dist.counts())  # the points differ ...
+    a, _ = region_contacts(PAIR, config, by_diff)
+    b, _ = region_contacts(PAIR, config, by_dist)
+    # ... their regions do not: one lattice of samples, whichever points seeded it
+    np.testing.assert_array_equal(a.config, b.config)
+    np.testing.assert_allclose(a.penetration, b.penetration, rtol=1e-9)
+    np.testing.assert_allclose(a.rail, b.rail, rtol=0, atol=1e-9)
