@@ -7,6 +7,8 @@ runs, wall time); run `python benchmarks/bench_contact.py [--full] [--threads N]
 - dynamics: the call of ``VehicleModel.contact`` (raildyn.dynamics): 8 configurations (4 wheelsets,
   left wheels and mirrored right wheels) with the vertical position Gz given, here 0.1 mm below
   touching;
+- the contact patches of the dynamics call's DIFF points (contact/patches.py), which the vehicle
+  model adds to every method's call;
 - the Table 1 grid classified by DIFF on 2 processes.
 
 Targets (issue 3): DIFF <= 50 us per configuration batched over >= 1e4 configurations, <= 500 us
@@ -25,7 +27,9 @@ import numpy as np
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
 from raildyn.contact import WheelRailPair, backend_names, get_backend
 from raildyn.contact import diff
+from raildyn.contact.base import make_configuration
 from raildyn.contact.metrics import contact_counts, table_1_axes, table_9_sample, touching_height
+from raildyn.contact.patches import region_contacts
 
 SLOW = {"GRID": 50, "SIMPLEX": 50, "COMPASS": 200}  # configurations to time for the slow comparators
 
@@ -58,6 +62,10 @@ def main() -> None:
             dynamics = best_time(lambda: [backend.find(gy8, yaw8, roll8, gz8) for _ in range(repeat)], 5, clock) / repeat
             figures.append(f"{batched * 1e6:8.1f} {single * 1e6:8.0f} {dynamics * 1e6:8.0f}")
         print(f"{name:>8} {n:>6} " + "   ".join(figures))
+    diff_points = get_backend("DIFF")(pair).find(gy8, yaw8, roll8, gz8)
+    config8 = make_configuration(gy8, yaw8, roll8, gz8, "left")
+    patches = best_time(lambda: [region_contacts(pair, config8, diff_points) for _ in range(10)], 5, time.perf_counter) / 10
+    print(f"contact patches (contact/patches.py) of the dynamics call's DIFF points: {patches * 1e6:.0f} us")
     alpha, beta, g = table_1_axes()
     A, B, G = (x.ravel() for x in np.meshgrid(alpha, beta, g, indexing="ij"))
     if not args.full:

@@ -115,20 +115,8 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
     they are skipped.
     """
     t = _Trace()
-    rdr = r * dr
-    D1 = rot.r21 * rot.r33 * rdr
-    den = rot.C1**2 + rot.A1**2
-    P = den * r**2 - D1**2                                       # eq (46) discriminant / A1^2
-    sqrt_P = np.sqrt(P if certain else np.maximum(P, 0.0))       # certain: P > 0 and |x| < r
-    x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
-    Q = np.sqrt(r**2 - x**2 if certain else np.maximum(r**2 - x**2, 0.0))
-    if certain:
-        valid, g = np.ones(np.shape(x), dtype=bool), rdr / Q
-    else:
-        residual = rot.A1 * Q - (rot.C1 * x + D1)                # eq (44) unsquared
-        valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
-        valid &= np.abs(residual) <= 1e-12 + 1e-9 * (np.abs(rot.A1) * Q + np.abs(D1))
-        g = rdr / np.where(Q > 0, Q, np.nan)                     # r r'/Q
+    x, Q, valid, (rdr, D1, den, sqrt_P) = traced_root(rot, r, dr, certain)
+    g = rdr / Q if certain else rdr / np.where(Q > 0, Q, np.nan)  # r r'/Q
     Y = gy + rot.r21 * x + rot.r22 * y - rot.r23 * Q             # rail point below p_w, eq (35)
     W, V = rot.r32 - rot.r33 * g, rot.r22 - rot.r23 * g
     if ddr is None:
@@ -153,6 +141,27 @@ def reduced_equation(rot: _Rotation, gy, y, r, dr, pair, ddr=None, certain=False
         t.dF = -dg * (rot.r33 - rot.r23 * db) - ddb * dY * V
         t.ddr, t.b, t.ddb = ddr, b, ddb
     return t
+
+
+def traced_root(rot: _Rotation, r, dr, certain=False):
+    """The root x(y) of eq (46) with the sign of A1 (module docstring), Q = sqrt(r^2 - x^2) and
+    checks (1)-(3) of it (all true when ``certain``, see :func:`reduced_equation`), at wheel points
+    of radius r and slope r'; also (r r', D1, C1^2 + A1^2, sqrt of the discriminant) for the
+    derivatives."""
+    rdr = r * dr
+    D1 = rot.r21 * rot.r33 * rdr
+    den = rot.C1**2 + rot.A1**2
+    P = den * r**2 - D1**2                                       # eq (46) discriminant / A1^2
+    sqrt_P = np.sqrt(P if certain else np.maximum(P, 0.0))       # certain: P > 0 and |x| < r
+    x = (rot.A1 * sqrt_P - rot.C1 * D1) / den                    # eq (46), root with sign(A1)
+    Q = np.sqrt(r**2 - x**2 if certain else np.maximum(r**2 - x**2, 0.0))
+    if certain:
+        valid = np.ones(np.shape(x), dtype=bool)
+    else:
+        residual = rot.A1 * Q - (rot.C1 * x + D1)                # eq (44) unsquared
+        valid = ((P >= 0.0) | (rot.A1 == 0.0)) & (np.abs(x) < r)
+        valid &= np.abs(residual) <= 1e-12 + 1e-9 * (np.abs(rot.A1) * Q + np.abs(D1))
+    return x, Q, valid, (rdr, D1, den, sqrt_P)
 
 
 def inverse_cubic_root(F: np.ndarray, y: np.ndarray, k: np.ndarray, j: np.ndarray) -> np.ndarray:

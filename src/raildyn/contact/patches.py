@@ -25,19 +25,25 @@ are; :func:`region_contacts` gives each region its contacts:
    (a conformal flange region spans about 7 mm, a tread region up to 18 mm); the run of samples
    with g > 0 around the point is its region, as far as the samples reach. A point inside the
    whole run of the point before it (the same region, found twice) is dropped.
-2. The local maxima of g in the region are its humps. Two neighbouring humps with a saddle deeper
-   than ``SADDLE`` = 0.98 times the lower of them are one, the deeper: such a hump is a wiggle of
-   the gap at a profile join, not a patch of its own (DIFF finds a minimum of D at 742.65 mm on
-   S1002 over UIC60 that is a 0.2 um step of the gap where two profile sections meet, with g
-   rising on beyond it).
-3. Each hump is one Hertz contact, at the maximum of g refined on samples 20 times closer and by
-   the vertex of the parabola through the best of them and its neighbours. A hump reached from
-   two points (their samples overlap) is counted once.
+2. The local maxima of g in the region are its humps, each one Hertz contact.
+3. Neighbouring humps share the interpenetration under their saddle: with the saddle s between
+   humps i and j and their prominences p_i = g_i - s, p_j = g_j - s, hump i's penetration is
+   g_i - s p_j / (p_i + p_j) (the larger share where it has neighbours on both sides). Two Hertz
+   contacts would otherwise carry the depth s twice. A hump born at a saddle (prominence 0) enters
+   with penetration 0, equal humps carry g - s/2 each, humps of separate regions (s <= 0) their
+   full depth: the normal forces stay continuous as humps appear, merge and swap, which an
+   integrator needs (a threshold on the saddle made the force jump by a whole hump's load and
+   held RK45 to steps of 0.4 ms).
+4. Each hump's point is the maximum of g refined on samples 20 times closer and by the vertex of
+   the parabola through the best of them and its neighbours. A hump reached from two points
+   (their samples overlap) is counted once.
 
 The contacts are those of the paper's DIST, local maxima of the normal interpenetration, with the
 regions searched whole: a tread and a flange contact with a gap between them stay two contacts, and
 so do the two tread humps of S1002 on UIC60 near the centred position (8.5-11.5 mm apart, saddles
-at 0.8-0.98 of the lower hump's depth). On a tread the maximum of g lies near D's minimum
+at 0.8-1.0 of the lower hump's depth, which step 3 shares out). A hump of DIFF's that is only a
+0.2 um step of the gap where two profile sections meet (742.65 mm on S1002 over UIC60, with g rising
+on beyond it) is no hump of g. On a tread the maximum of g lies near D's minimum
 (g' = -D (cos theta)' there, theta the contact angle): a single tread contact keeps its
 penetration within 1e-4 and moves by less than 20 um. Because the samples lie on one lattice, the contacts do not depend on which points of a
 region the method found: DIFF's and DIST's points give the same contacts.
@@ -48,13 +54,11 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Configuration, ContactPoints, points_from_minima
-from .diff import _Rotation, reduced_equation
+from .diff import _Rotation, traced_root
 
 #: [m] spacing and half-width of the samples of g around each point (step 1)
 STEP, REACH = 0.5e-3, 12.0e-3
-#: humps of one region whose saddle is deeper than this share of the lower one are one (step 2)
-SADDLE = 0.98
-#: the refinement's samples are this many times closer (step 3)
+#: the refinement's samples are this many times closer (step 4)
 REFINE = 20
 
 
@@ -90,8 +94,8 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     padded = np.pad(run, ((0, 0), (1, 1)), constant_values=-np.inf)
     hump = (run > padded[:, :-2]) & (run >= padded[:, 2:]) & np.isfinite(run)
     hump[:, [0, -1]] &= (y[:, [0, -1]] == lo) | (y[:, [0, -1]] == hi)
-    seed, sample = _merge_shallow(run, *np.nonzero(hump))
-    # step 3: the largest of REFINE + 1 samples spanning the cells on either side of each hump,
+    seed, sample = np.nonzero(hump)
+    # step 4: the largest of REFINE + 1 samples spanning the cells on either side of each hump,
     # moved to the vertex of the parabola through it and its neighbours
     index = points.config[seed]
     near = y[seed, sample, None] + np.linspace(-1.0, 1.0, REFINE + 1) * STEP
@@ -105,31 +109,41 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     # a hump found from two points of its region is one (distinct humps are a saddle apart)
     order = np.lexsort((y_best, index))
     again = np.r_[False, (index[order][1:] == index[order][:-1]) & (np.diff(y_best[order]) < STEP)]
-    keep = order[~again]
+    keep = order[~again]                                   # by configuration and y_w
     contacts = points_from_minima(pair, config, index[keep], x_best[keep], y_best[keep], R)
+    # step 3: each hump's penetration less the share of its saddles it leaves to its neighbours
+    # (the contacts are ordered by |y_r|: matched to the humps by configuration and y_w)
+    by_contact = np.lexsort((contacts.wheel[:, 1], contacts.config))
+    depth = contacts.penetration[by_contact]
+    contacts.penetration[by_contact] -= _saddle_shares(pair, config, R, index[keep], y_best[keep], depth)
+    contacts = contacts.select(contacts.penetration > 0.0)
     return contacts, points.size - contacts.size
 
 
-def _merge_shallow(run, seed, sample):
-    """The humps (rows ``seed``, columns ``sample``, in row-major order) of the samples ``run``
-    (k, m) with each pair of neighbours whose saddle is deeper than SADDLE times the lower one
-    replaced by the higher (step 2)."""
-    keep = np.ones(seed.size, dtype=bool)
-    last = -1  # the hump kept before the current one, in the same row
-    for i in range(seed.size):
-        if last < 0 or seed[last] != seed[i]:
-            last = i
-            continue
-        row = run[seed[i]]
-        lower = min(row[sample[last]], row[sample[i]])
-        if row[sample[last]:sample[i] + 1].min() >= SADDLE * lower:
-            if row[sample[i]] > row[sample[last]]:
-                keep[last], last = False, i
-            else:
-                keep[i] = False
-        else:
-            last = i
-    return seed[keep], sample[keep]
+def _saddle_shares(pair, config: Configuration, R, index, y, g) -> np.ndarray:
+    """The depth [m] each hump leaves to its neighbours (step 3); humps at wheel coordinates y_w
+    [m] with depths g [m] of configurations ``index``, ordered by configuration and y_w. For
+    neighbours i, j with the saddle s between them (the least g on the lattice between them, at
+    least 0) and prominences p_i = g_i - s, p_j = g_j - s, hump i leaves s p_j / (p_i + p_j); a
+    hump with neighbours on both sides leaves the larger of its two shares."""
+    shares = np.zeros(index.size)
+    pair_at = np.flatnonzero(index[1:] == index[:-1])      # humps pair_at, pair_at + 1 are neighbours
+    if pair_at.size == 0:
+        return shares
+    lattice = np.ceil(y[pair_at] / STEP)
+    count = np.floor(y[pair_at + 1] / STEP) - lattice + 1  # lattice samples between the two humps
+    columns = np.arange(max(int(count.max()), 1))
+    between = columns < count[:, None]
+    samples = (lattice[:, None] + np.minimum(columns, np.maximum(count[:, None] - 1, 0))) * STEP
+    g_between, _ = _interpenetration(pair, config, R, index[pair_at], samples)
+    saddle = np.where(between, g_between, np.inf).min(axis=1)
+    saddle = np.clip(np.minimum(saddle, np.minimum(g[pair_at], g[pair_at + 1])), 0.0, None)
+    left, right = g[pair_at] - saddle, g[pair_at + 1] - saddle
+    total = left + right
+    share_left = saddle * np.where(total > 0, right / np.where(total > 0, total, 1.0), 0.5)
+    np.maximum.at(shares, pair_at, share_left)
+    np.maximum.at(shares, pair_at + 1, saddle - share_left)
+    return shares
 
 
 def _peak(y, g, step) -> np.ndarray:
@@ -150,9 +164,10 @@ def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndar
     """g(y) = -D / sqrt(1 + b'^2) [m] (eqs 50-53) at wheel coordinates y_w (k, m) [m] of the
     configurations ``index`` (k,), on the x_w of least D there (the root of eq 46 that DIFF traces,
     dD/dx = 0), and that x_w; g is -inf where that x_w does not exist."""
-    r, dr, ddr = pair.wheel_radius(y)
+    r, dr, _ = pair.wheel_radius(y)
     rot = _Rotation(R[index][:, None])
-    t = reduced_equation(rot, config.lateral_displacement[index, None], y, r, dr, pair, ddr)
-    gap = rot.r32 * y - rot.r33 * t.Q - t.b + config.vertical_position[index, None]   # D, eq (39)
-    g = -gap / np.sqrt(1.0 + t.db**2)
-    return np.where(t.valid & np.isfinite(g), g, -np.inf), t.x
+    x, Q, valid, _ = traced_root(rot, r, dr)
+    b, db, _ = pair.rail_height(config.lateral_displacement[index, None] + rot.r21 * x + rot.r22 * y - rot.r23 * Q)  # eq (35)
+    gap = rot.r32 * y - rot.r33 * Q - b + config.vertical_position[index, None]   # D, eq (39)
+    g = -gap / np.sqrt(1.0 + db**2)
+    return np.where(valid & np.isfinite(g), g, -np.inf), x

@@ -29,8 +29,9 @@ def pressed(backend, gy, yaw, roll, depth):
 def humps(gy, yaw, roll, gz):
     """Brute force, written out again from the profiles: the normal interpenetration
     g = -D / sqrt(1 + b'^2) at the least D over x_w (a 0.1 mm grid of x_w over +-15 mm refined by a parabola),
-    every 25 um of y_w from the flange tip; in each run of y_w where g > 0, its local maxima, neighbours whose saddle
-    is within 2 % of the lower one taken as one (the deeper). Returns the maxima's depths."""
+    every 25 um of y_w from the flange tip; in each run of y_w where g > 0, its local maxima, each
+    less its share of the saddles to its neighbours (s p_j / (p_i + p_j), the larger of two).
+    Returns the maxima's penetrations."""
     R = rotation_matrix(yaw, roll)
     y = np.arange(*PAIR.wheel_domain, 25e-6)
     y = y[np.argmax(PAIR.wheel_radius(y)[0]):, None]           # the running surface: from the flange tip
@@ -54,19 +55,20 @@ def humps(gy, yaw, roll, gz):
     for a, b in zip(edges[::2], edges[1::2]):
         run = np.r_[-np.inf, g[a:b], -np.inf]
         peaks = [i for i in range(1, run.size - 1) if run[i] > run[i - 1] and run[i] >= run[i + 1]]
-        kept = [peaks[0]]
-        for i in peaks[1:]:
-            if run[kept[-1]:i + 1].min() >= 0.98 * min(run[kept[-1]], run[i]):
-                kept[-1] = max(kept[-1], i, key=lambda k: run[k])
-            else:
-                kept.append(i)
-        found += [run[i] for i in kept]
+        share = np.zeros(len(peaks))
+        for n, (i, j) in enumerate(zip(peaks[:-1], peaks[1:])):
+            s = run[i:j + 1].min()
+            p_i, p_j = run[i] - s, run[j] - s
+            share[n] = max(share[n], s * p_j / (p_i + p_j))
+            share[n + 1] = max(share[n + 1], s * p_i / (p_i + p_j))
+        found += [run[i] - d for i, d in zip(peaks, share)]
     return sorted(found)
 
 
 def test_each_hump_of_interpenetration_is_one_contact_at_its_depth():
     # flange-root, flank and tread contacts, yawed and rolled, pressed 20-120 um: the contacts of a
-    # wheel are the humps of its regions, each with the hump's normal interpenetration. Of a pool of
+    # wheel are the humps of its regions, each with the hump's normal interpenetration less its
+    # share of the saddles to its neighbours. Of a pool of
     # configurations, the brute force checks six with one contact and six with two or more
     rng = np.random.default_rng(7)
     n = 400
@@ -80,10 +82,11 @@ def test_each_hump_of_interpenetration_is_one_contact_at_its_depth():
     chosen = np.r_[np.flatnonzero(count == 1)[:3], np.flatnonzero(count == 1)[-3:], np.flatnonzero(count > 1)[:6]]
     assert chosen.size == 12
     for k in chosen:
-        expected = humps(gy[k], yaw[k], roll[k], gz[k])
+        expected = np.array(humps(gy[k], yaw[k], roll[k], gz[k]))
         found = np.sort(contacts.penetration[contacts.config == k])
-        assert found.size == len(expected), (k, found, expected)
-        np.testing.assert_allclose(found, expected, rtol=2e-3, atol=0.02e-6)
+        # humps that carry less than 1 um are below what the brute force's grids resolve
+        np.testing.assert_allclose(found[found > 1e-6], expected[expected > 1e-6], rtol=2e-3, atol=0.05e-6)
+        np.testing.assert_allclose(np.sum(found**1.5), np.sum(expected**1.5), rtol=2e-3)
 
 
 def test_single_tread_contacts_are_unchanged():
