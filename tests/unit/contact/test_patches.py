@@ -27,14 +27,17 @@ def pressed(backend, gy, yaw, roll, depth):
 
 
 def humps(gy, yaw, roll, gz):
-    """Brute force, written out again from the profiles: the normal interpenetration
-    g = -D / sqrt(1 + b'^2) at the least D over x_w (a 0.1 mm grid of x_w over +-15 mm refined by a parabola),
-    every 25 um of y_w from the flange tip; in each run of y_w where g > 0, its local maxima, each
-    less its share of the saddles to its neighbours (s p_j / (p_i + p_j), the larger of two).
-    Returns the maxima's penetrations."""
+    """Brute force, written out again from the profiles and the module's definition: the normal
+    interpenetration g = -D / sqrt(1 + b'^2) at the least D over x_w (a 0.1 mm grid of x_w over
+    +-15 mm refined by a parabola), every 25 um of y_w from the flange tip. Humps are the local
+    maxima of g on the 0.5 mm lattice within each run of lattice samples with g > 0; a hump's depth
+    is the largest g within 0.5 mm of it, less its share of the saddles (the least lattice sample
+    between neighbours) s p_j / (p_i + p_j), the larger of two. Returns the humps' penetrations."""
     R = rotation_matrix(yaw, roll)
-    y = np.arange(*PAIR.wheel_domain, 25e-6)
-    y = y[np.argmax(PAIR.wheel_radius(y)[0]):, None]           # the running surface: from the flange tip
+    fine = 20                                                   # 25 um samples per lattice step
+    y = np.arange(*PAIR.wheel_domain, 0.5 * MM / fine)
+    tip = y[np.argmax(PAIR.wheel_radius(y)[0])]
+    y = np.arange(np.ceil(tip / (0.5 * MM)) * 0.5 * MM, PAIR.wheel_domain[1], 0.5 * MM / fine)[:, None]
     x = np.arange(-15 * MM, 15 * MM, 0.1 * MM)[None, :]
     r = PAIR.wheel_radius(y)[0]
     wheel = np.stack(np.broadcast_arrays(x, y, -np.sqrt(r**2 - x**2)), -1)     # eq (9)
@@ -48,20 +51,22 @@ def humps(gy, yaw, roll, gz):
     with np.errstate(invalid="ignore"):                                        # rows off the rail
         vertex = mid - (hi - lo) ** 2 / (8 * (hi - 2 * mid + lo))              # parabola's vertex
     least = np.where(j == least_at, vertex, gap[rows, least_at])
-    g = -least / np.sqrt(1 + db[rows, j] ** 2)
-    inside = np.isfinite(g) & (g > 0)
+    g = np.nan_to_num(-least / np.sqrt(1 + db[rows, j] ** 2), nan=-np.inf)
+    lattice = g[::fine]
+    inside = lattice > 0
     edges = np.flatnonzero(np.diff(np.r_[0, inside.astype(int), 0]))
     found = []
     for a, b in zip(edges[::2], edges[1::2]):
-        run = np.r_[-np.inf, g[a:b], -np.inf]
+        run = np.r_[-np.inf, lattice[a:b], -np.inf]
         peaks = [i for i in range(1, run.size - 1) if run[i] > run[i - 1] and run[i] >= run[i + 1]]
+        depth = [g[max((a + i - 2) * fine, 0):(a + i) * fine + 1].max() for i in peaks]   # within 0.5 mm
         share = np.zeros(len(peaks))
         for n, (i, j) in enumerate(zip(peaks[:-1], peaks[1:])):
             s = run[i:j + 1].min()
-            p_i, p_j = run[i] - s, run[j] - s
+            p_i, p_j = depth[n] - s, depth[n + 1] - s
             share[n] = max(share[n], s * p_j / (p_i + p_j))
             share[n + 1] = max(share[n + 1], s * p_i / (p_i + p_j))
-        found += [run[i] - d for i, d in zip(peaks, share)]
+        found += [d - c for d, c in zip(depth, share)]
     return sorted(found)
 
 
@@ -84,9 +89,7 @@ def test_each_hump_of_interpenetration_is_one_contact_at_its_depth():
     for k in chosen:
         expected = np.array(humps(gy[k], yaw[k], roll[k], gz[k]))
         found = np.sort(contacts.penetration[contacts.config == k])
-        # humps that carry less than 1 um are below what the brute force's grids resolve
-        np.testing.assert_allclose(found[found > 1e-6], expected[expected > 1e-6], rtol=2e-3, atol=0.05e-6)
-        np.testing.assert_allclose(np.sum(found**1.5), np.sum(expected**1.5), rtol=2e-3)
+        np.testing.assert_allclose(found, expected, rtol=2e-3, atol=0.05e-6)
 
 
 def test_single_tread_contacts_are_unchanged():
