@@ -41,9 +41,8 @@ the frame axes in which w is written, all of order (V kappa)^2 or V kappa times 
 
 Wheel-rail forces: each wheel's contact points come from the chosen contact backend (right wheels
 from the left-wheel search by the symmetry of section 3.1.1: rotating by pi about k_r); with
-``patches`` "region" (default) the points of one connected region of interpenetration are merged
-into its deepest (contact/patches.py), so that every method gives a conformal flange root one
-contact. At every point: Hertz normal force N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
+``patches`` "region" the contacts come from the regions of interpenetration instead
+(contact/patches.py), the same whichever method found them. At every point: Hertz normal force N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
 the contact ellipse, creepages of the wheel material point against the rail, and the creep model's
 forces, summed over the points of each wheel.
 """
@@ -179,9 +178,11 @@ class WheelRailSettings:
     normal_damping: float = 10.0
     #: "quasi-static" or "dynamic": how the wheelsets' spin perturbation is found (module docstring)
     wheelset_spin: str = "quasi-static"
-    #: "region": one contact per connected region of interpenetration of each wheel, at its deepest
-    #: point (contact/patches.py); "point": one contact per point the method finds (the paper's)
-    patches: str = "region"
+    #: "point": one Hertz contact per point the method finds (the paper's model); "region": one per
+    #: hump of normal interpenetration in the regions where a wheel lies inside its rail, the same
+    #: for every method (contact/patches.py; its flange-root contacts oscillate in the S-curve run,
+    #: docs/theory.md)
+    patches: str = "point"
 
 
 #: the allowed values of WheelRailSettings.wheelset_spin

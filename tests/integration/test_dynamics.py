@@ -15,13 +15,13 @@ MM = 1e-3
 PAIR = WheelRailPair(laying_angle=1 / 40)
 
 
-@pytest.mark.parametrize("spin", ["quasi-static", "dynamic"])
-def test_static_equilibrium_carries_the_weight_symmetrically(spin):
+@pytest.mark.parametrize("spin, patches", [("quasi-static", "point"), ("dynamic", "point"), ("quasi-static", "region")])
+def test_static_equilibrium_carries_the_weight_symmetrically(spin, patches):
     vehicle = Vehicle.from_yaml("vehicles/manchester_wagon.yaml")
     assembly = Assembly.from_vehicle(vehicle)
     model = VehicleModel(assembly, Track.from_yaml("tracks/straight_1km.yaml"),
-                         WheelRailSettings(pair=PAIR, creep_model="kalker-linear", wheelset_spin=spin), speed=40 / 3.6,
-                         start=100.0)
+                         WheelRailSettings(pair=PAIR, creep_model="kalker-linear", wheelset_spin=spin, patches=patches),
+                         speed=40 / 3.6, start=100.0)
     state = model.static_equilibrium()
     model.creep_enabled = False  # at rest: no creep forces
     record = {}

@@ -47,6 +47,10 @@ on beyond it) is no hump of g. On a tread the maximum of g lies near D's minimum
 (g' = -D (cos theta)' there, theta the contact angle): a single tread contact keeps its
 penetration within 1e-4 and moves by less than 20 um. Because the samples lie on one lattice, the contacts do not depend on which points of a
 region the method found: DIFF's and DIST's points give the same contacts.
+
+The vehicle model uses it with the scenario key ``contact.patches: region``; the default is the
+paper's one contact per point, because in the S-curve run the leading outer wheel's flange-root
+contacts found here oscillate at about 9 Hz through the first curve (docs/theory.md).
 """
 
 from __future__ import annotations
