@@ -6,51 +6,48 @@ of the vertical difference D (eq 34), DIST the extrema of the distance along the
 not: the surfaces' lateral radii are close there, the gap is nearly flat over several millimetres,
 and the profiles' joins (S1002's flank/root join at 711.57 mm from the axis) bend it. DIFF then
 may find a flank point beside the join and no root point, or both, while DIST finds the root
-point, or both; the normal indentations of the two points differ by up to a factor
-of two, because D, measured vertically, is deepest on the steep (70 deg) flank. On 20,000 pressed
-flange configurations the methods' sums of p^1.5 (Hertz loads) differ by 3.6 % RMS and up to 28 %;
-in the S-curve run their wheel forces differ by 25 %.
+point, or both. On 20,000 pressed flange configurations the methods' sums of p^1.5 (Hertz loads)
+differ by 3.6 % RMS and up to 28 %; in the S-curve run their wheel forces differ by 25 % and the
+car body by 2.3 mm.
 
 A wheel's contacts are therefore taken from the regions where it lies inside the rail (the
-multi-point and semi-Hertzian methods define patches this way: Kik and Piotrowski, Proc. 2nd Mini
-Conf. on Contact Mechanics, Budapest 1996; Ayasse and Chollet, Vehicle System Dynamics 43, 2005),
-and from the normal interpenetration at each of their wheel points,
+multi-point and semi-Hertzian methods define patches from such regions: Kik and Piotrowski, Proc.
+2nd Mini Conf. on Contact Mechanics, Budapest 1996; Ayasse and Chollet, Vehicle System Dynamics 43,
+2005), by DIFF's own measure, the vertical interpenetration
 
-    g(y_w) = -D(x(y_w), y_w) / sqrt(1 + b'^2)        (eqs 50-53 at every wheel point),
+    h(y_w) = -D(x(y_w), y_w)        (eq 39 with Gz, x(y_w) the x_w of least D, eq 46),
 
-x(y_w) the x_w of least D (eq 46, DIFF's trace). The method's points only say where the regions
+searched whole instead of from one method's points. The method's points only say where the regions
 are; :func:`region_contacts` gives each region its contacts:
 
-1. g is sampled every 0.5 mm over +-12 mm of y_w around each point, on one lattice for all points
+1. h is sampled every 0.5 mm over +-12 mm of y_w around each point, on one lattice for all points
    (a conformal flange region spans about 7 mm, a tread region up to 18 mm); the run of samples
-   with g > 0 around the point is its region, as far as the samples reach. A point inside the
+   with h > 0 around the point is its region, as far as the samples reach. A point inside the
    whole run of the point before it (the same region, found twice) is dropped.
-2. The local maxima of g in the region are its humps, each one Hertz contact.
+2. The local maxima of h in the region (DIFF's minima of D) are its humps, each one Hertz contact.
 3. Neighbouring humps share the interpenetration under their saddle: with the saddle s between
-   humps i and j and their prominences p_i = g_i - s, p_j = g_j - s, hump i's penetration is
-   g_i - s p_j / (p_i + p_j) (the larger share where it has neighbours on both sides). Two Hertz
-   contacts would otherwise carry the depth s twice. A hump born at a saddle (prominence 0) enters
-   with penetration 0, equal humps carry g - s/2 each, humps of separate regions (s <= 0) their
-   full depth: the normal forces stay continuous as humps appear, merge and swap, which an
-   integrator needs (a threshold on the saddle made the force jump by a whole hump's load and
-   held RK45 to steps of 0.4 ms).
-4. Each hump's point is the maximum of g refined on samples 20 times closer and by the vertex of
+   humps i and j and their prominences p_i = h_i - s, p_j = h_j - s, hump i keeps
+   h_i - s p_j / (p_i + p_j) (the smaller where it has neighbours on both sides), and its normal
+   penetration is that times cos(theta), theta the contact angle (eqs 50-53). Two Hertz contacts
+   would otherwise carry the depth s twice. A hump born at a saddle (prominence 0) enters with
+   penetration 0, equal humps carry h - s/2 each, humps of separate regions (s <= 0) their full
+   depth: the normal forces stay continuous as humps appear, merge and swap, which an integrator
+   needs.
+4. Each hump's point is the maximum of h refined on samples 20 times closer and by the vertex of
    the parabola through the best of them and its neighbours. A hump reached from two points
    (their samples overlap) is counted once.
 
-The contacts are those of the paper's DIST, local maxima of the normal interpenetration, with the
-regions searched whole: a tread and a flange contact with a gap between them stay two contacts, and
-so do the two tread humps of S1002 on UIC60 near the centred position (8.5-11.5 mm apart, saddles
-at 0.8-1.0 of the lower hump's depth, which step 3 shares out). A hump of DIFF's that is only a
-0.2 um step of the gap where two profile sections meet (742.65 mm on S1002 over UIC60, with g rising
-on beyond it) is no hump of g. On a tread the maximum of g lies near D's minimum
-(g' = -D (cos theta)' there, theta the contact angle): a single tread contact keeps its
-penetration within 1e-4 and moves by less than 20 um. Because the samples lie on one lattice, the contacts do not depend on which points of a
-region the method found: DIFF's and DIST's points give the same contacts.
+Because the samples lie on one lattice, the contacts do not depend on which points of a region the
+method found: DIFF's and DIST's points give the same contacts (sums of p^1.5 equal to 1e-11 on the
+20,000 configurations). A single tread contact is DIFF's own minimum. The vertical measure is
+DIFF's, and it matters at the flange root: the normal interpenetration -D cos(theta) has no hump
+at the root, where D has its root minimum, and contacts taken from its humps put the whole wheel
+load on the 70 deg flank; in the S-curve the leading outer wheel then climbed at Y/Q = 1.07-1.15
+(Nadal's limit 1.12) and its Q oscillated at 9 Hz between 10 and 170 kN. With h's humps the root
+carries load at its lower contact angle and the wheel runs at Y/Q = 0.53-0.57, as with DIFF's
+points.
 
-The vehicle model uses it with the scenario key ``contact.patches: region``; the default is the
-paper's one contact per point, because in the S-curve run the leading outer wheel's flange-root
-contacts found here oscillate at about 9 Hz through the first curve (docs/theory.md).
+The vehicle model uses this with the scenario key ``contact.patches: region``.
 """
 
 from __future__ import annotations
@@ -68,7 +65,7 @@ REFINE = 20
 
 def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple[ContactPoints, int]:
     """The Hertz contacts of the regions of interpenetration that ``points`` lie in (module
-    docstring, steps 1-3). ``config`` must have a vertical position (Gz) and be the one the points
+    docstring, steps 1-4). ``config`` must have a vertical position (Gz) and be the one the points
     were found for. Returns the contacts, ordered by configuration and |y_r| like every backend's,
     and the number of points less than found (negative if the regions have more humps)."""
     if points.size == 0 or config.vertical_position is None:
@@ -80,9 +77,9 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     # on one lattice for every point: the points of one region, whichever method found them, see
     # the same samples
     y = np.clip(np.round(points.wheel[:, 1, None] / STEP) * STEP + offsets, lo, hi)  # (k, m)
-    g, _ = _interpenetration(pair, config, R, points.config, y)
+    h, _ = _interpenetration(pair, config, R, points.config, y)
     # step 1: the run of samples inside the rail around each point's own sample
-    outside = g <= 0.0
+    outside = h <= 0.0
     outside[:, centre] = False
     samples = np.arange(m)
     first = np.where(outside[:, :centre], samples[:centre], -1).max(axis=1) + 1
@@ -92,7 +89,7 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     inside_previous = np.r_[False, (points.config[1:] == points.config[:-1]) & whole[:-1]
                             & (points.wheel[1:, 1] >= np.minimum(start_y, end_y)[:-1])
                             & (points.wheel[1:, 1] <= np.maximum(start_y, end_y)[:-1])]
-    run = np.where((samples >= first[:, None]) & (samples < end[:, None]) & ~inside_previous[:, None], g, -np.inf)
+    run = np.where((samples >= first[:, None]) & (samples < end[:, None]) & ~inside_previous[:, None], h, -np.inf)
     # step 2: the humps, the run's samples higher than both neighbours (outside the run is lower)
     # (a run cut by the window's end rises there: no hump, unless the wheel ends there too)
     padded = np.pad(run, ((0, 0), (1, 1)), constant_values=-np.inf)
@@ -103,8 +100,8 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     # moved to the vertex of the parabola through it and its neighbours
     index = points.config[seed]
     near = y[seed, sample, None] + np.linspace(-1.0, 1.0, REFINE + 1) * STEP
-    g_near, x_near = _interpenetration(pair, config, R, index, near)
-    y_best = _peak(near, g_near, 2.0 * STEP / REFINE)
+    h_near, x_near = _interpenetration(pair, config, R, index, near)
+    y_best = _peak(near, h_near, 2.0 * STEP / REFINE)
     # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
     rows = np.arange(seed.size)
     cell = np.clip(np.floor((y_best - near[:, 0]) / (near[:, 1] - near[:, 0])).astype(int), 0, REFINE - 1)
@@ -115,19 +112,20 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     again = np.r_[False, (index[order][1:] == index[order][:-1]) & (np.diff(y_best[order]) < STEP)]
     keep = order[~again]                                   # by configuration and y_w
     contacts = points_from_minima(pair, config, index[keep], x_best[keep], y_best[keep], R)
-    # step 3: each hump's penetration less the share of its saddles it leaves to its neighbours
-    # (the contacts are ordered by |y_r|: matched to the humps by configuration and y_w)
+    # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
+    # cos(theta) (the contacts are ordered by |y_r|: matched to the humps by configuration and y_w)
     by_contact = np.lexsort((contacts.wheel[:, 1], contacts.config))
-    depth = contacts.penetration[by_contact]
-    contacts.penetration[by_contact] -= _saddle_shares(pair, config, R, index[keep], y_best[keep], depth)
+    cos = np.cos(contacts.contact_angle[by_contact])
+    depth = contacts.penetration[by_contact] / cos       # h at the hump
+    contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, index[keep], y_best[keep], depth)
     contacts = contacts.select(contacts.penetration > 0.0)
     return contacts, points.size - contacts.size
 
 
-def _saddle_shares(pair, config: Configuration, R, index, y, g) -> np.ndarray:
+def _saddle_shares(pair, config: Configuration, R, index, y, h) -> np.ndarray:
     """The depth [m] each hump leaves to its neighbours (step 3); humps at wheel coordinates y_w
-    [m] with depths g [m] of configurations ``index``, ordered by configuration and y_w. For
-    neighbours i, j with the saddle s between them (the least g on the lattice between them, at
+    [m] with depths h [m] of configurations ``index``, ordered by configuration and y_w. For
+    neighbours i, j with the saddle s between them (the least h on the lattice between them, at
     least 0) and prominences p_i = g_i - s, p_j = g_j - s, hump i leaves s p_j / (p_i + p_j); a
     hump with neighbours on both sides leaves the larger of its two shares."""
     shares = np.zeros(index.size)
@@ -139,10 +137,10 @@ def _saddle_shares(pair, config: Configuration, R, index, y, g) -> np.ndarray:
     columns = np.arange(max(int(count.max()), 1))
     between = columns < count[:, None]
     samples = (lattice[:, None] + np.minimum(columns, np.maximum(count[:, None] - 1, 0))) * STEP
-    g_between, _ = _interpenetration(pair, config, R, index[pair_at], samples)
-    saddle = np.where(between, g_between, np.inf).min(axis=1)
-    saddle = np.clip(np.minimum(saddle, np.minimum(g[pair_at], g[pair_at + 1])), 0.0, None)
-    left, right = g[pair_at] - saddle, g[pair_at + 1] - saddle
+    h_between, _ = _interpenetration(pair, config, R, index[pair_at], samples)
+    saddle = np.where(between, h_between, np.inf).min(axis=1)
+    saddle = np.clip(np.minimum(saddle, np.minimum(h[pair_at], h[pair_at + 1])), 0.0, None)
+    left, right = h[pair_at] - saddle, h[pair_at + 1] - saddle
     total = left + right
     share_left = saddle * np.where(total > 0, right / np.where(total > 0, total, 1.0), 0.5)
     np.maximum.at(shares, pair_at, share_left)
@@ -150,13 +148,13 @@ def _saddle_shares(pair, config: Configuration, R, index, y, g) -> np.ndarray:
     return shares
 
 
-def _peak(y, g, step) -> np.ndarray:
-    """For rows of samples g at equally spaced y (k, m) [m]: the y of the largest sample, moved to
+def _peak(y, h, step) -> np.ndarray:
+    """For rows of samples h at equally spaced y (k, m) [m]: the y of the largest sample, moved to
     the vertex of the parabola through it and its two neighbours where they are finite (the vertex
     then lies within half a step of it)."""
-    rows, best = np.arange(y.shape[0]), np.argmax(g, axis=1)
+    rows, best = np.arange(y.shape[0]), np.argmax(h, axis=1)
     inner = (best > 0) & (best < y.shape[1] - 1)
-    before, at, after = g[rows, np.maximum(best - 1, 0)], g[rows, best], g[rows, np.minimum(best + 1, y.shape[1] - 1)]
+    before, at, after = h[rows, np.maximum(best - 1, 0)], h[rows, best], h[rows, np.minimum(best + 1, y.shape[1] - 1)]
     usable = inner & np.isfinite(before) & np.isfinite(after)
     bend = np.where(usable, before - 2.0 * at + after, 0.0)
     usable &= bend < 0.0
@@ -165,13 +163,12 @@ def _peak(y, g, step) -> np.ndarray:
 
 
 def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndarray, np.ndarray]:
-    """g(y) = -D / sqrt(1 + b'^2) [m] (eqs 50-53) at wheel coordinates y_w (k, m) [m] of the
-    configurations ``index`` (k,), on the x_w of least D there (the root of eq 46 that DIFF traces,
-    dD/dx = 0), and that x_w; g is -inf where that x_w does not exist."""
+    """h(y) = -D [m] (eq 39 with Gz) at wheel coordinates y_w (k, m) [m] of the configurations
+    ``index`` (k,), on the x_w of least D there (the root of eq 46 that DIFF traces, dD/dx = 0),
+    and that x_w; h is -inf where that x_w does not exist."""
     r, dr, _ = pair.wheel_radius(y)
     rot = _Rotation(R[index][:, None])
     x, Q, valid, _ = traced_root(rot, r, dr)
     b, db, _ = pair.rail_height(config.lateral_displacement[index, None] + rot.r21 * x + rot.r22 * y - rot.r23 * Q)  # eq (35)
     gap = rot.r32 * y - rot.r33 * Q - b + config.vertical_position[index, None]   # D, eq (39)
-    g = -gap / np.sqrt(1.0 + db**2)
-    return np.where(valid & np.isfinite(g), g, -np.inf), x
+    return np.where(valid & np.isfinite(gap), -gap, -np.inf), x
