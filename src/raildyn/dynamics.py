@@ -41,7 +41,7 @@ the frame axes in which w is written, all of order (V kappa)^2 or V kappa times 
 
 Wheel-rail forces: each wheel's contact points come from the chosen contact backend (right wheels
 from the left-wheel search by the symmetry of section 3.1.1: rotating by pi about k_r); with
-``patches`` "region" the contacts come from the regions of interpenetration instead
+``patches`` "region" (default) the contacts come from the regions of interpenetration
 (contact/patches.py), the same whichever method found them. At every point: Hertz normal force N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
 the contact ellipse, creepages of the wheel material point against the rail, and the creep model's
 forces, summed over the points of each wheel.
@@ -178,11 +178,10 @@ class WheelRailSettings:
     normal_damping: float = 10.0
     #: "quasi-static" or "dynamic": how the wheelsets' spin perturbation is found (module docstring)
     wheelset_spin: str = "quasi-static"
-    #: "point": one Hertz contact per point the method finds (the paper's model); "region": one per
-    #: hump of normal interpenetration in the regions where a wheel lies inside its rail, the same
-    #: for every method (contact/patches.py; its flange-root contacts oscillate in the S-curve run,
-    #: docs/theory.md)
-    patches: str = "point"
+    #: "region": one Hertz contact per hump of vertical interpenetration (DIFF's minima of D) in the
+    #: regions where a wheel lies inside its rail, the same whichever method found the regions
+    #: (contact/patches.py); "point": one per point the method finds (the paper's model)
+    patches: str = "region"
 
 
 #: the allowed values of WheelRailSettings.wheelset_spin

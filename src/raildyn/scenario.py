@@ -29,10 +29,10 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
       wheelset_spin: quasi-static
                               # quasi-static (moments about the axle balance) or dynamic (a degree
                               # of freedom); default quasi-static (dynamics.py explains)
-      patches: point          # point (one Hertz contact per point the method finds, the paper's)
-                              # or region (one per hump of normal interpenetration in each region
-                              # where a wheel lies inside its rail); default point
-                              # (contact/patches.py explains)
+      patches: region         # region (one Hertz contact per hump of vertical interpenetration in
+                              # each region where a wheel lies inside its rail, the same for every
+                              # method) or point (one per point the method finds, the paper's);
+                              # default region (contact/patches.py explains)
     run:                      # required: exactly one of duration and distance
       duration: 19 s          # simulated time, at least the integrator's first step (0.01 ms)
       distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed, as above)
