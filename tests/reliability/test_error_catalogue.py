@@ -247,7 +247,7 @@ def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
 
     run("derailment: {flange_margin: 100 mm}\n")                             # every contact is "near the flange tip"
     c.messages.append("run stopped: " + raildyn.Simulation(raildyn.load_scenario(c.scenario(
-        "speed: 10 m/s\nrun: {duration: 0.02 s, initial_lateral_displacement: -30 mm}\n"))).run().message)
+        "speed: 10 m/s\nrun: {duration: 0.02 s, initial_lateral_displacement: -45 mm}\n"))).run().message)
 
     original = VehicleModel.accelerations
 
