@@ -57,7 +57,7 @@ import numpy as np
 from .base import Configuration, ContactPoints, points_from_minima
 from .diff import _Rotation, traced_root
 
-#: [m] spacing and half-width of the samples of g around each point (step 1)
+#: [m] spacing and half-width of the samples of h around each point (step 1)
 STEP, REACH = 0.5e-3, 12.0e-3
 #: the refinement's samples are this many times closer (step 4)
 REFINE = 20
