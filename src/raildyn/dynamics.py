@@ -42,7 +42,8 @@ the frame axes in which w is written, all of order (V kappa)^2 or V kappa times 
 Wheel-rail forces: each wheel's contact points come from the chosen contact backend (right wheels
 from the left-wheel search by the symmetry of section 3.1.1: rotating by pi about k_r); with
 ``patches`` "region" (default) the contacts come from the regions of interpenetration
-(contact/patches.py), the same whichever method found them. At every point: Hertz normal force N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
+(contact/patches.py), the same whichever method found them. At every point: Hertz normal force
+N = K p^(3/2) (1 + c p') from the penetration p and its rate (no pulling),
 the contact ellipse, creepages of the wheel material point against the rail, and the creep model's
 forces, summed over the points of each wheel.
 """
@@ -237,8 +238,9 @@ class VehicleModel:
         self.spin_states = assembly.wheelsets.size if wheel_rail.wheelset_spin == "dynamic" else 0
         self.creep_enabled = True
         self.evaluations = 0
-        #: contact points merged into a deeper point of their region, over all evaluations
-        self.merged_points = 0
+        #: contact points the method found and Hertz contacts used, summed over all evaluations
+        #: (they differ with region patches)
+        self.points_found = self.contacts_used = 0
 
     # ------------------------------------------------------------------ state layout
     @property
@@ -348,10 +350,11 @@ class VehicleModel:
         yaw, roll = q[ws, 5], q[ws, 3]
         # right wheels by the symmetry of section 3.1.1: the left-wheel search of the mirrored wheelset
         config = make_configuration(np.r_[gy, -gy], np.r_[yaw, yaw], np.r_[roll, -roll], np.r_[gz, gz], "left")
-        points = self.backend.find(config.lateral_displacement, config.yaw, config.roll, config.vertical_position)
+        points = self.backend.find_configurations(config)
+        self.points_found += points.size
         if wr.patches == "region":
-            points, merged = region_contacts(wr.pair, config, points)
-            self.merged_points += merged
+            points = region_contacts(wr.pair, config, points)
+        self.contacts_used += points.size
         mirror = np.where(points.config >= w, -1.0, 1.0)
         wheelset = points.config % w
         flip = np.stack([mirror, mirror, np.ones_like(mirror)], -1)

@@ -260,5 +260,6 @@ def simulate(assembly: Assembly, track, wheel_rail: WheelRailSettings, speed: fl
     simulated = integration.rows[-1][0] if integration.rows else 0.0
     meta = {**(metadata or {}), "contact_method": wheel_rail.contact_method, "creep_model": wheel_rail.creep_model,
             "wall_time_s": wall, "simulated_time_s": simulated, "wall_per_simulated": wall / simulated if simulated else None,
-            "rhs_evaluations": model.evaluations, "merged_contact_points": model.merged_points, "solver": solver.method, **integration.counters()}
+            "rhs_evaluations": model.evaluations, "contact_points_found": model.points_found,
+            "hertz_contacts": model.contacts_used, "solver": solver.method, **integration.counters()}
     return integration.results(success, message, meta)

@@ -180,7 +180,10 @@ class ContactBackend:
 
     def find(self, lateral_displacement, yaw, roll, vertical_position=None, side: str = "left") -> ContactPoints:
         """Contact points for configurations (Gy [m], alpha [rad], beta [rad], Gz [m] or None)."""
-        config = make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
+        return self.find_configurations(make_configuration(lateral_displacement, yaw, roll, vertical_position, side))
+
+    def find_configurations(self, config: Configuration) -> ContactPoints:
+        """Contact points for configurations already checked by :func:`make_configuration`."""
         self.calls += 1
         self.configurations += config.size
         return self._find_impl(config)

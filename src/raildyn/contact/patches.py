@@ -63,13 +63,12 @@ STEP, REACH = 0.5e-3, 12.0e-3
 REFINE = 20
 
 
-def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple[ContactPoints, int]:
+def region_contacts(pair, config: Configuration, points: ContactPoints) -> ContactPoints:
     """The Hertz contacts of the regions of interpenetration that ``points`` lie in (module
     docstring, steps 1-4). ``config`` must have a vertical position (Gz) and be the one the points
-    were found for. Returns the contacts, ordered by configuration and |y_r| like every backend's,
-    and the number of points less than found (negative if the regions have more humps)."""
+    were found for. Returns the contacts, ordered by configuration and |y_r| like every backend's."""
     if points.size == 0 or config.vertical_position is None:
-        return points, 0
+        return points
     R = config.rotation()
     offsets = np.arange(-REACH, REACH + 0.5 * STEP, STEP)
     centre, m = offsets.size // 2, offsets.size
@@ -118,8 +117,7 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> tuple
     cos = np.cos(contacts.contact_angle[by_contact])
     depth = contacts.penetration[by_contact] / cos       # h at the hump
     contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, index[keep], y_best[keep], depth)
-    contacts = contacts.select(contacts.penetration > 0.0)
-    return contacts, points.size - contacts.size
+    return contacts.select(contacts.penetration > 0.0)
 
 
 def _saddle_shares(pair, config: Configuration, R, index, y, h) -> np.ndarray:

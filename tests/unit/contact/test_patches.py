@@ -86,7 +86,7 @@ def test_each_hump_of_interpenetration_is_one_contact_at_its_depth():
     diff = get_backend("DIFF")(PAIR)
     gz = pressed(diff, gy, yaw, roll, rng.uniform(20e-6, 120e-6, n))
     config = make_configuration(gy, yaw, roll, gz, "left")
-    contacts, _ = region_contacts(PAIR, config, diff.find(gy, yaw, roll, gz))
+    contacts = region_contacts(PAIR, config, diff.find(gy, yaw, roll, gz))
     count = contacts.counts()
     chosen = np.r_[np.flatnonzero(count == 1)[:3], np.flatnonzero(count == 1)[-3:], np.flatnonzero(count > 1)[:6]]
     assert chosen.size == 12
@@ -106,7 +106,7 @@ def test_single_tread_contacts_are_diffs_own():
     diff = get_backend("DIFF")(PAIR)
     gz = pressed(diff, gy, yaw, roll, rng.uniform(10e-6, 100e-6, n))
     points = diff.find(gy, yaw, roll, gz)
-    contacts, _ = region_contacts(PAIR, make_configuration(gy, yaw, roll, gz, "left"), points)
+    contacts = region_contacts(PAIR, make_configuration(gy, yaw, roll, gz, "left"), points)
     single = np.flatnonzero((points.counts() == 1) & (contacts.counts() == 1))
     assert single.size > n / 2
     before, after = np.isin(points.config, single), np.isin(contacts.config, single)
@@ -133,8 +133,8 @@ def test_diff_and_dist_give_the_same_contacts(side):
     config = make_configuration(gy, yaw, roll, gz, side)
     by_diff, by_dist = diff.find(gy, yaw, roll, gz, side), dist.find(gy, yaw, roll, gz, side)
     assert np.any(by_diff.counts() != by_dist.counts())  # the points differ ...
-    a, _ = region_contacts(PAIR, config, by_diff)
-    b, _ = region_contacts(PAIR, config, by_dist)
+    a = region_contacts(PAIR, config, by_diff)
+    b = region_contacts(PAIR, config, by_dist)
     # ... their regions do not: one lattice of samples, whichever points seeded it
     np.testing.assert_array_equal(a.config, b.config)
     np.testing.assert_allclose(a.penetration, b.penetration, rtol=1e-8)
