@@ -150,6 +150,15 @@ class Section:
         self.problems.add(self.key_path(key), f"{value!r} must be a string")
         return None
 
+    def text(self, key: str, default: Any = _MISSING) -> str | None:
+        """A string of printable characters (a name or description: no control characters, which
+        would reach file names, terminals and plot titles)."""
+        value = self.string(key, default)
+        if value is not None and not value.isprintable():
+            self.problems.add(self.key_path(key), f"{value!r} must be printable text (no control characters)")
+            return None
+        return value
+
     def sequence(self, key: str, *, required: bool = False) -> list:
         """A YAML list (empty if absent and not required)."""
         value = self.raw(key, None, required)

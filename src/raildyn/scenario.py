@@ -386,14 +386,11 @@ def load_scenario(path: str | Path) -> Scenario:
     path = Path(path)
     problems = Problems(path)
     top = Section(load_yaml(path), problems)
-    name = top.string("name", path.stem)
-    if name is not None and (not name.strip() or not name.isprintable() or "/" in name or "\\" in name):
+    name = top.text("name", path.stem)
+    if name is not None and (not name.strip() or "/" in name or "\\" in name):
         problems.add("name", f"{name!r} must be printable text without '/' or '\\' (it names the results folder)")
         name = None
-    description = top.string("description", "")
-    if description is not None and not description.isprintable():
-        problems.add("description", f"{description!r} must be printable text (no control characters)")
-        description = None
+    description = top.text("description", "")
     vehicle_file, vehicle = _read_file(top, "vehicle", Vehicle.from_yaml)
     track_file, track = _read_file(top, "track", Track.from_yaml)
     speed = _within(top, "speed", top.quantity("speed", "speed", required=True, nonnegative=True), 0.0, MAX_SPEED,

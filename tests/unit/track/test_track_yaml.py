@@ -170,3 +170,10 @@ def test_plot_track_draws_plan_curvature_and_cant():
     cant_line = axes[2].get_lines()[0]
     # 1500 mm sin(beta_c), beta_c = -0.1 rad on a left-hand curve (the right rail is raised)
     assert min(cant_line.get_ydata()) == pytest.approx(-1500.0 * math.sin(0.1), rel=1e-12)
+
+
+def test_a_control_character_in_the_name_is_refused(tmp_path):
+    # found by the fuzzing: a name "\x1f" reached the figure title of `raildyn track show`
+    path = write(tmp_path, 'name: "a\\x1fb"\nsegments: [{type: straight, length: 5 m}]\n', "ctrl.yaml")
+    with pytest.raises(ScenarioError, match=r"ctrl.yaml: name: 'a\\x1fb' must be printable text"):
+        Track.from_yaml(path)
