@@ -52,8 +52,11 @@ class Configuration:
         return self.lateral_displacement.size
 
     def rotation(self) -> np.ndarray:
-        """[R2] of eq (8) for each configuration, shape (n, 3, 3)."""
-        return rotation_matrix(self.yaw, self.roll)
+        """[R2] of eq (8) for each configuration, shape (n, 3, 3); computed once per configuration
+        set (the search and the contact patches of one evaluation both need it)."""
+        if "_rotation" not in self.__dict__:
+            object.__setattr__(self, "_rotation", rotation_matrix(self.yaw, self.roll))
+        return self.__dict__["_rotation"]
 
 
 def rotation_matrix(yaw, roll) -> np.ndarray:
