@@ -26,7 +26,7 @@ run:
                                               # s = 211 m (the track continues straight beyond 214 m)
   start: auto                                 # the rear wheelset at s = 0 (vehicle centre at 10.78 m)
   initial_lateral_displacement: 0 mm
-solver: {method: RK45, rtol: 1.0e-4, max_step: 10 ms, output_step: 10 ms}   # simulation.py: why explicit
+solver: {method: ROS34PW2, rtol: 1.0e-4, max_step: 10 ms, output_step: 10 ms}   # simulation.py: the methods compared
 derailment: {flange_margin: 0.5 mm, wheel_lift_time: 50 ms}
 outputs:
   folder: results/manchester_s_curve          # relative to the working folder; _2, _3 ... if it exists

@@ -507,13 +507,25 @@ class VehicleModel:
             raise ContactError(f"static equilibrium not found: {solution.message} (residual {np.max(np.abs(solution.fun)):.3g} m/s^2)")
         q = held.copy()
         q[unknown] = solution.x
+        record: dict = {}
+        self.accelerations(t, self.pack(q, np.zeros((n, 6)), spin0), record)
+        self._check_seated(record, lateral_displacement)
         if not self.spin_states:
             return self.pack(q, np.zeros((n, 6)), spin0)
         # a dynamic spin starts rolling without longitudinal creepage: V / (mean rolling radius)
-        record: dict = {}
-        self.accelerations(t, self.pack(q, np.zeros((n, 6)), spin0), record)
         radius = np.array([np.mean(record["rolling_radius"][record["wheelset"] == j]) for j in range(spin0.size)])
         return self.pack(q, np.zeros((n, 6)), self.speed / radius - self.speed / self.a.radius)
+
+    def _check_seated(self, record, lateral_displacement):
+        """Raise ContactError unless every wheel of the equilibrium bears on its rail: shifted far
+        enough sideways, a wheelset can balance on one flange with the other wheel in the air,
+        which is a derailed start, not an equilibrium to run from."""
+        for j, body in enumerate(self.a.wheelsets):
+            for right, side in ((False, "left"), (True, "right")):
+                pick = (record["wheelset"] == j) & (record["right"] == right)
+                if not np.any(record["normal_force"][pick] > 0.0):
+                    raise ContactError(f"static equilibrium not found: {self.a.names[body]} {side} wheel off its rail "
+                                       f"with the vehicle shifted {1e3 * lateral_displacement:g} mm sideways")
 
     def _scale(self):
         """Residual weights turning accelerations into comparable forces (mass, inertia)."""

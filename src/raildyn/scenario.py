@@ -43,8 +43,8 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
                               # sideways shift of every body at t = 0 (kinematic-oscillation runs),
                               # in [-50 mm, 50 mm]; default 0
     solver:                   # optional; defaults from raildyn.simulation.SolverSettings
-      method: RK45            # one of raildyn.simulation.SOLVERS (RK45, DOP853, BDF, Radau);
-                              # default RK45; BDF at low speed (simulation.py explains)
+      method: ROS34PW2        # one of raildyn.simulation.SOLVERS (ROS34PW2, RK45, DOP853, BDF,
+                              # Radau); default ROS34PW2 (simulation.py compares them)
       rtol: 1e-4              # relative tolerance, in [1e-12, 1]
       atol_position: 1e-7     # absolute tolerance of positions [m, rad], > 0
       atol_velocity: 1e-5     # of velocities [m/s, rad/s], > 0

@@ -12,22 +12,26 @@ series named below (SI; the unit in brackets):
   and ``.contact_<k>.wheel_y [m]`` (rail point in the auxiliary frame, wheel point in the wheelset
   frame; NaN when there is no k-th point), ordered by |y|.
 
-Integration: a variable-step method of scipy, driven step by step so that every accepted step can
-be checked and the run interrupted. The equations are stiff: the wheelsets bounce on the Hertz
-contacts at about 1500 rad/s with little damping, and the creep forces damp the lateral, yaw and
-spin motions at rates proportional to 1/V -- about 2000 1/s laterally and 5000 1/s for the spin
-(2 f_11 r0^2 / (I_y V)) at 40 km/h. Two kinds of method suit it:
+Integration: a variable-step method, driven step by step so that every accepted step can be
+checked and the run interrupted. The equations are stiff: the wheelsets bounce on the Hertz
+contacts at about 1500 rad/s, and the creep forces damp the lateral, yaw and spin motions at rates
+proportional to 1/V -- about 2000 1/s laterally and 5000 1/s for the spin (2 f_11 r0^2 / (I_y V))
+at 40 km/h. The methods:
 
+- ``ROS34PW2`` (default; rosenbrock.py): a linearly implicit Rosenbrock-W method of order 3 whose
+  finite-difference Jacobian is reused for hundreds of steps -- a W-method keeps its order with
+  any such matrix, so the Jacobian only has to hold the stiff contact modes. Where nothing changes
+  fast (straight track, steady curving) its steps reach ``max_step``; where contacts come and go
+  they shrink to 1-2 ms, as the non-smooth contact forces ask. Measured on the S-curve with DIFF
+  (19 s): 6,681 steps, 38,498 right-hand sides, 93 Jacobians; it agrees with RK45 to 0.015 mm
+  in the car body and 0.7 % of the peak Q and Y.
 - ``RK45`` (explicit Dormand-Prince, also ``DOP853``): no Jacobian; its steps are limited by
-  stability to about 2.8 / 5000 s = 0.6 ms at 40 km/h (measured: 0.6-0.7 ms on the Manchester
-  Wagon), and shrink as 1/V at low speed. Robust through flange impacts and changes of the set of
-  contact points, which only cost rejected steps. The choice for running speeds.
-- ``BDF`` or ``Radau`` (implicit): the Jacobian is estimated by finite differences with the sparsity
-  of the vehicle's connections. Unaffected by the 1/V stiffness, so the choice at low speed, but
-  slow where contacts change: BDF's orders 3-5 are not stable for the lightly damped contact modes
-  (their eigenvalues lie outside its A(alpha) sector), and each change of the contact set makes its
-  Newton iteration fail and recompute the Jacobian (measured on straight track at 40 km/h: 176
-  Jacobians in 0.1 s, 30 times slower than RK45).
+  stability to 1-2.5 ms everywhere (the contact bounce) and shrink as 1/V at low speed. The same
+  S-curve run: 7,775 steps, 58,559 right-hand sides.
+- ``BDF`` or ``Radau`` (scipy, Newton-implicit): each change of the contact set makes their Newton
+  iteration fail and recompute the Jacobian (48 right-hand sides each on the Manchester Wagon): for
+  the first 0.5 s of the wagon on straight track, BDF needed 16,138 right-hand sides and Radau
+  28,953, ROS34PW2 about 250.
 
 Outputs are sampled every ``output_step`` from the solver's dense output. A run stops cleanly --
 keeping everything computed so far, ``success`` False and a message -- on derailment (a wheel's
@@ -45,14 +49,15 @@ import numpy as np
 from .dynamics import Assembly, VehicleModel, WheelRailSettings
 from .errors import ContactError, SolverError
 from .results import Results
+from .rosenbrock import ROS34PW2
 
 _MAX_POINTS = 3
 
 
 #: the integration methods a scenario may name (scipy.integrate classes with a step() API)
-SOLVERS = ("RK45", "DOP853", "BDF", "Radau")
+SOLVERS = ("ROS34PW2", "RK45", "DOP853", "BDF", "Radau")
 #: the implicit ones, which take a Jacobian sparsity
-IMPLICIT = ("BDF", "Radau")
+IMPLICIT = ("BDF", "Radau", "ROS34PW2")
 
 
 @dataclass
@@ -60,7 +65,7 @@ class SolverSettings:
     """``method`` one of :data:`SOLVERS`; ``rtol`` [-]; absolute tolerances of positions [m, rad],
     velocities [m/s, rad/s] and spin speeds [rad/s]; ``max_step`` [s]; ``output_step`` [s]."""
 
-    method: str = "RK45"
+    method: str = "ROS34PW2"
     rtol: float = 1e-4
     atol_position: float = 1e-7
     atol_velocity: float = 1e-5
@@ -171,10 +176,12 @@ class Integration:
         n = model.a.size
         atol = np.concatenate([np.full(6 * n, settings.atol_position), np.full(6 * n, settings.atol_velocity),
                                np.full(model.spin_states, settings.atol_spin)])
-        solver = getattr(scipy.integrate, settings.method)(
+        method = ROS34PW2 if settings.method == "ROS34PW2" else getattr(scipy.integrate, settings.method)
+        solver = method(
             model.accelerations, 0.0, state, duration, rtol=settings.rtol, atol=atol, max_step=settings.max_step,
             first_step=settings.first_step,
-            **({"jac_sparsity": self.jacobian_sparsity()} if settings.method in IMPLICIT else {}))
+            **({"jac_sparsity": self.jacobian_sparsity()} if settings.method in IMPLICIT else {}),
+            **({"difference_step": atol} if settings.method == "ROS34PW2" else {}))
         self.solver_object = solver
         next_output = 0.0
         t = 0.0
@@ -209,7 +216,8 @@ class Integration:
     def jacobian_sparsity(self) -> np.ndarray:
         """Which state components can change which derivatives: each body's motion depends on the
         bodies it is connected to by an element, its rotation rates also on its own x and x' (the
-        frame's rotation V kappa(s)), and a dynamic spin on its wheelset's motion."""
+        frame's rotation V kappa(s)), and a dynamic spin on its wheelset's motion; the held degrees
+        of freedom on nothing."""
         a = self.model.a
         n, w = a.size, self.model.spin_states
         coupled = np.eye(n, dtype=bool)
@@ -229,6 +237,9 @@ class Integration:
             sparsity[12 * n + k, 6 * i: 6 * i + 6] = True
             sparsity[12 * n + k, 6 * n + 6 * i: 6 * n + 6 * i + 6] = True
             sparsity[12 * n + k, 12 * n + k] = True
+        # degrees of freedom held at zero neither change nor are changed
+        held = np.r_[np.ravel(self.model.locked), np.ravel(self.model.locked), np.zeros(w, dtype=bool)]
+        sparsity[held, :] = sparsity[:, held] = False
         return sparsity
 
     def counters(self) -> dict:

@@ -68,8 +68,7 @@ def test_free_wheelset_oscillates_with_klingels_wavelength():
     amplitude = 3 * MM
     results = simulate(assembly, Track.from_yaml("tracks/straight_1km.yaml"),
                        WheelRailSettings(pair=PAIR, creep_model="kalker-linear"), speed=10.0, duration=2.0,
-                       start=20.0, initial_lateral_displacement=amplitude,
-                       solver=SolverSettings(method="BDF"))  # one body at low speed: the implicit method is faster
+                       start=20.0, initial_lateral_displacement=amplitude)
     assert results.success, results.message
     y = results["wheelset_1.lateral_displacement [m]"]
     distance = results["distance [m]"]

@@ -266,7 +266,7 @@ def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
         patch.setattr(VehicleModel, "accelerations", after(0.01, ContactError("no root of eq (47)")))
         run()
 
-    import scipy.integrate
+    from raildyn.rosenbrock import ROS34PW2
 
     def failing_step(self):
         return False, "step size below the minimum"
@@ -278,7 +278,7 @@ def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
 
     for step in (failing_step, non_finite_step):
         with monkeypatch.context() as patch:
-            patch.setattr(scipy.integrate.RK45, "_step_impl", step)  # the default method
+            patch.setattr(ROS34PW2, "_step_impl", step)  # the default method
             run()
 
     # a wheel without contact: the check of one sample whose contact record is empty

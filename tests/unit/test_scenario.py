@@ -138,7 +138,7 @@ def test_files_and_wheel_profiles_are_relative_to_the_scenario_file(tmp_path):
         ({"run": "{duration: -2 s}"}, r"scenario\.yaml: run\.duration: '-2 s' must be positive"),
         ({"run": "{duration: 2 s, start: middle}"}, r"run\.start: 'middle' is not a quantity.* or auto"),
         ({"solver": "{method: RK23}"},
-         r"scenario\.yaml: solver\.method: 'RK23' is not one of the allowed values \['RK45', 'DOP853', 'BDF', 'Radau'\]"),
+         r"scenario\.yaml: solver\.method: 'RK23' is not one of the allowed values \['ROS34PW2', 'RK45', 'DOP853', 'BDF', 'Radau'\]"),
         ({"solver": "{output_step: 0 ms}"}, r"solver\.output_step: '0 ms' must be positive"),
         ({"derailment": "{wheel_lift_time: -1 ms}"}, r"derailment\.wheel_lift_time: '-1 ms' must be positive"),
         ({"outputs": "{fodler: out}"}, r"outputs\.fodler: unknown key; allowed keys: folder"),

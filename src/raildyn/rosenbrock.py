@@ -1,0 +1,158 @@
+"""ROS34PW2: a linearly implicit Rosenbrock-W method with a lagged, finite-difference Jacobian.
+
+Why this method for rail vehicles (simulation.py has the measurements): the stiff modes -- the
+wheelsets bouncing on their Hertz contacts and the creep forces damping their lateral and yaw
+motion -- belong to the wheel-rail contact, and they change slowly except where a contact appears
+or goes. A W-method keeps its order with *any* matrix W in place of the Jacobian (Hairer and
+Wanner, Solving ODEs II, section IV.7), so one Jacobian estimate can serve many steps: it only has
+to hold the stiff modes for stability. Newton-type implicit methods (scipy's BDF and Radau)
+instead need a good Jacobian to converge at all, and recompute it at every change of the contact
+set.
+
+The scheme (Rang and Angermann, BIT 45 (2005) 761-787; 4 stages, order 3, embedded order 2,
+L-stable, stiffly accurate, W-method of order 3), for y' = f(t, y) and step h:
+
+    (I - h gamma J) k_i = h f(t + alpha_i h, y + sum_j alpha_ij k_j) + h J sum_j gamma_ij k_j
+    y_new = y + sum_i b_i k_i,      error estimate  sum_i (b_i - b^_i) k_i
+
+with J the lagged Jacobian and no df/dt term: the time is treated as a state whose column of J is
+taken as zero, which a W-method allows. The step size follows the usual controller on the error
+norm (exponent 1/3). J is estimated by finite differences, columns grouped by the sparsity pattern
+(columns touching disjoint rows share one evaluation), and re-estimated when a step is rejected
+with a Jacobian older than that step, or after ``jacobian_age`` accepted steps. Dense output:
+cubic Hermite interpolation between the step's end points and derivatives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+from scipy.integrate import DenseOutput, OdeSolver
+
+# ROS34PW2 (Rang and Angermann 2005, table 4.2), in the form of Hairer and Wanner
+GAMMA = 4.3586652150845900e-01
+ALPHA = np.array([[0.0, 0.0, 0.0, 0.0],
+                  [8.7173304301691801e-01, 0.0, 0.0, 0.0],
+                  [8.4457060015369423e-01, -1.1299064236484185e-01, 0.0, 0.0],
+                  [0.0, 0.0, 1.0, 0.0]])
+GAMMAS = np.array([[0.0, 0.0, 0.0, 0.0],
+                   [-8.7173304301691801e-01, 0.0, 0.0, 0.0],
+                   [-9.0338057013044082e-01, 5.4180672388095326e-02, 0.0, 0.0],
+                   [2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01, 0.0]])
+B = np.array([2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00, 4.3586652150845900e-01])
+B_EMBEDDED = np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 0.5, 2.1793326075422950e-01])
+STAGE_TIMES = ALPHA.sum(axis=1)
+
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 5.0
+
+
+def column_groups(sparsity: np.ndarray) -> list[np.ndarray]:
+    """Columns of a Jacobian grouped so that no two columns of a group have a nonzero in the same
+    row (greedy colouring, densest columns first): one function evaluation per group."""
+    sparsity = np.asarray(sparsity, dtype=bool)
+    order = np.argsort(-sparsity.sum(axis=0), kind="stable")
+    groups: list[list[int]] = []
+    rows: list[np.ndarray] = []
+    for column in order:
+        for group, used in zip(groups, rows):
+            if not np.any(used & sparsity[:, column]):
+                group.append(column)
+                used |= sparsity[:, column]
+                break
+        else:
+            groups.append([column])
+            rows.append(sparsity[:, column].copy())
+    return [np.array(sorted(g)) for g in groups]
+
+
+class ROS34PW2(OdeSolver):
+    """scipy ``OdeSolver`` for ROS34PW2 (module docstring). ``atol`` scalar or per component;
+    ``jac_sparsity`` (n, n) bool, which f_i may depend on y_j (default: dense);
+    ``jacobian_age``: accepted steps after which J is re-estimated; ``min_jacobian_age``: accepted
+    steps before a rejection may re-estimate it (measured on the S-curve's entry, 2.5 s: 400 and 50
+    need 4,608 right-hand sides, 100 and 5 need 5,643 -- rejections there mostly come from the
+    non-smooth contact, not from a stale J); ``difference_step`` the least finite-difference step
+    per component (scalar or (n,)), at least 1.5e-8 |y| is taken."""
+
+    def __init__(self, fun, t0, y0, t_bound, max_step=np.inf, rtol=1e-4, atol=1e-7, first_step=None,
+                 jac_sparsity=None, jacobian_age=400, min_jacobian_age=50, difference_step=1.5e-8, **extraneous):
+        super().__init__(fun, t0, y0, t_bound, vectorized=False)
+        self.rtol, self.atol = rtol, np.broadcast_to(np.asarray(atol, dtype=float), self.y.shape)
+        self.max_step = max_step
+        self.h = min(first_step or 1e-5, max_step)
+        self.jacobian_age, self.min_jacobian_age = jacobian_age, min_jacobian_age
+        self.difference_step = np.broadcast_to(np.asarray(difference_step, dtype=float), self.y.shape)
+        sparsity = np.ones((self.n, self.n), dtype=bool) if jac_sparsity is None else np.asarray(jac_sparsity, bool)
+        self._sparsity = sparsity
+        self._groups = column_groups(sparsity)
+        self.f = self.fun(self.t, self.y)
+        self.J = self._jacobian(self.t, self.y, self.f)
+        self._age = 0
+        self.t_old = self.f_old = self.y_old = None
+
+    def _jacobian(self, t, y, f):
+        """Finite-difference Jacobian at (t, y), f = f(t, y), one evaluation per column group."""
+        self.njev += 1
+        step = np.maximum(self.difference_step, 1.5e-8 * np.abs(y))
+        J = np.zeros((self.n, self.n))
+        for group in self._groups:
+            y_plus = y.copy()
+            y_plus[group] += step[group]
+            df = self.fun(t, y_plus) - f
+            for column in group:
+                rows = self._sparsity[:, column]
+                J[rows, column] = df[rows] / step[column]
+        return J
+
+    def _step_impl(self):
+        t, y, f = self.t, self.y, self.f
+        fresh = self._age == 0
+        while True:
+            h = min(self.h, self.max_step, abs(self.t_bound - t))
+            lu = scipy.linalg.lu_factor(np.eye(self.n) - h * GAMMA * self.J, check_finite=False)
+            self.nlu += 1
+            k = np.zeros((4, self.n))
+            for i in range(4):
+                stage_f = f if i == 0 else self.fun(t + STAGE_TIMES[i] * h, y + ALPHA[i, :i] @ k[:i])
+                k[i] = scipy.linalg.lu_solve(lu, h * stage_f + h * (self.J @ (GAMMAS[i, :i] @ k[:i])), check_finite=False)
+            y_new = y + B @ k
+            scale = self.atol + self.rtol * np.maximum(np.abs(y), np.abs(y_new))
+            error = np.sqrt(np.mean((((B - B_EMBEDDED) @ k) / scale) ** 2))
+            if np.isfinite(error) and error <= 1.0:
+                break
+            if not fresh and self._age >= self.min_jacobian_age:
+                self.J = self._jacobian(t, y, f)
+                self._age, fresh = 0, True
+            factor = _MIN_FACTOR if not np.isfinite(error) else max(_MIN_FACTOR, _SAFETY * error ** (-1 / 3))
+            self.h = h * factor
+            if self.h < 1e-12:
+                return False, f"step size {self.h:.3g} s too small"
+        self.t_old, self.y_old, self.f_old = t, y, f
+        self.t, self.y = t + h, y_new
+        self.f = self.fun(self.t, self.y)
+        self.h = h * min(_MAX_FACTOR, _SAFETY * max(error, 1e-10) ** (-1 / 3))
+        self._age += 1
+        if self._age >= self.jacobian_age:
+            self.J = self._jacobian(self.t, self.y, self.f)
+            self._age = 0
+        return True, None
+
+    def _dense_output_impl(self):
+        return HermiteOutput(self.t_old, self.t, self.y_old, self.y, self.f_old, self.f)
+
+
+class HermiteOutput(DenseOutput):
+    """Cubic Hermite interpolation on one step from the end values and derivatives."""
+
+    def __init__(self, t_old, t, y_old, y, f_old, f):
+        super().__init__(t_old, t)
+        self.h = t - t_old
+        self.y_old, self.y_new, self.f_old, self.f_new = y_old, y, f_old, f
+
+    def _call_impl(self, t):
+        x = (np.asarray(t) - self.t_old) / self.h
+        h00, h10 = 2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x
+        h01, h11 = -2 * x**3 + 3 * x**2, x**3 - x**2
+        y = (np.multiply.outer(self.y_old, h00) + np.multiply.outer(self.f_old * self.h, h10)
+             + np.multiply.outer(self.y_new, h01) + np.multiply.outer(self.f_new * self.h, h11))
+        return y

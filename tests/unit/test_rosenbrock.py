@@ -1,0 +1,101 @@
+"""ROS34PW2 against closed forms: its order with the exact and with a wrong Jacobian (the W-method
+property), L-stability, stiff problems at steps far beyond an explicit method's, dense output."""
+
+import numpy as np
+import pytest
+
+from raildyn.rosenbrock import ALPHA, B, B_EMBEDDED, GAMMA, GAMMAS, ROS34PW2, column_groups
+
+STIFF = 50.0  # [1/s] the decay rate of the test problem's second component
+
+
+def rhs(t, y):
+    """Logistic growth and a stiff relaxation towards cos t (non-autonomous)."""
+    return np.array([y[0] * (1.0 - y[0]), -STIFF * (y[1] - np.cos(t)) - np.sin(t)])
+
+
+def exact(t, y0):
+    """Closed form of :func:`rhs` from y0 at t = 0."""
+    return np.array([1.0 / (1.0 + (1.0 / y0[0] - 1.0) * np.exp(-t)), np.cos(t) + (y0[1] - 1.0) * np.exp(-STIFF * t)])
+
+
+def fixed_steps(h, T, jacobian=None):
+    """Integrate with constant steps h (a tolerance no error reaches); ``jacobian`` replaces the
+    estimated one for the whole run."""
+    y0 = np.array([0.2, 0.3])
+    solver = ROS34PW2(rhs, 0.0, y0, T, max_step=h, first_step=h, rtol=1e9, atol=1e9, jacobian_age=10**9)
+    if jacobian is not None:
+        solver.J = jacobian
+    while solver.status == "running":
+        solver.step()
+    return np.max(np.abs(solver.y - exact(T, y0)))
+
+
+@pytest.mark.parametrize("jacobian", [None, np.array([[0.3, 0.0], [0.5, -20.0]]), np.zeros((2, 2))],
+                         ids=["estimated", "wrong", "zero"])
+def test_third_order_with_any_jacobian(jacobian):
+    # a W-method: the order does not depend on the matrix standing for the Jacobian
+    errors = np.array([fixed_steps(h, 2.0, jacobian) for h in (0.005, 0.0025, 0.00125)])
+    orders = np.log2(errors[:-1] / errors[1:])
+    assert np.all(np.abs(orders - 3.0) < 0.2), orders
+
+
+def test_l_stable_and_consistent():
+    # stability function R(z) = 1 + z b^T (I - z (alpha + Gamma))^-1 1 for y' = lambda y, z = h lambda
+    beta = ALPHA + GAMMAS + GAMMA * np.eye(4)
+
+    def R(z, b=B):
+        return 1.0 + z * b @ np.linalg.solve(np.eye(4) - z * beta, np.ones(4))
+
+    assert abs(R(-1e9)) < 1e-6                                     # L-stable
+    assert all(abs(R(1j * w)) <= 1.0 + 1e-12 for w in np.logspace(-2, 4, 200))   # A-stable on the axis
+    assert abs(B.sum() - 1.0) < 1e-14 and abs(B_EMBEDDED.sum() - 1.0) < 1e-14
+    for z in (1e-2, -1e-2):                                         # R(z) = e^z to third order
+        assert abs(R(z) - np.exp(z)) < 0.1 * abs(z) ** 4
+
+
+def test_stiff_problem_takes_steps_beyond_explicit_stability():
+    # y' = -1e5 (y - cos t) - sin t: an explicit method needs steps below 3e-5 s
+    def f(t, y):
+        return -1e5 * (y - np.cos(t)) - np.sin(t)
+
+    solver = ROS34PW2(f, 0.0, np.array([1.0]), 10.0, rtol=1e-6, atol=1e-9, max_step=1.0)
+    steps = 0
+    while solver.status == "running":
+        solver.step()
+        steps += 1
+    assert solver.status == "finished"
+    assert abs(solver.y[0] - np.cos(10.0)) < 1e-5
+    assert steps < 500
+
+
+def test_adaptive_run_meets_its_tolerance_and_dense_output_interpolates():
+    y0 = np.array([0.2, 0.3])
+    solver = ROS34PW2(rhs, 0.0, y0, 3.0, rtol=1e-7, atol=1e-10)
+    worst = 0.0
+    while solver.status == "running":
+        solver.step()
+        dense = solver.dense_output()
+        t = np.linspace(dense.t_old, dense.t, 5)
+        worst = max(worst, np.max(np.abs(dense(t) - np.stack([exact(u, y0) for u in t], -1))))
+    assert np.max(np.abs(solver.y - exact(3.0, y0))) < 1e-5
+    assert worst < 1e-5
+
+
+def test_column_groups_share_no_row():
+    rng = np.random.default_rng(3)
+    sparsity = rng.random((30, 30)) < 0.1
+    sparsity |= np.eye(30, dtype=bool)
+    groups = column_groups(sparsity)
+    assert sorted(np.concatenate(groups).tolist()) == list(range(30))
+    for group in groups:
+        assert np.all(sparsity[:, group].sum(axis=1) <= 1)
+    # a block-diagonal pattern of 3 x 3 blocks needs 3 groups
+    assert len(column_groups(np.kron(np.eye(10, dtype=bool), np.ones((3, 3), dtype=bool)))) == 3
+
+
+def test_estimated_jacobian_matches_the_analytic_one():
+    y = np.array([0.4, 0.7])
+    solver = ROS34PW2(rhs, 0.5, y, 1.0, atol=1e-8)
+    analytic = np.array([[1.0 - 2.0 * y[0], 0.0], [0.0, -STIFF]])
+    assert np.allclose(solver.J, analytic, rtol=1e-5, atol=1e-6)
