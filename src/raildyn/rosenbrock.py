@@ -75,7 +75,7 @@ class ROS34PW2(OdeSolver):
     per component (scalar or (n,)), at least 1.5e-8 |y| is taken."""
 
     def __init__(self, fun, t0, y0, t_bound, max_step=np.inf, rtol=1e-4, atol=1e-7, first_step=None,
-                 jac_sparsity=None, jacobian_age=400, min_jacobian_age=50, difference_step=1.5e-8, **extraneous):
+                 jac_sparsity=None, jacobian_age=400, min_jacobian_age=50, difference_step=1.5e-8):
         super().__init__(fun, t0, y0, t_bound, vectorized=False)
         self.rtol, self.atol = rtol, np.broadcast_to(np.asarray(atol, dtype=float), self.y.shape)
         self.max_step = max_step

@@ -41,6 +41,19 @@ def test_static_equilibrium_carries_the_weight_symmetrically(spin, patches):
     assert spin_dot.size == (4 if spin == "dynamic" else 0)
 
 
+def test_static_equilibrium_refuses_a_wheelset_shifted_onto_its_flange():
+    # S1002 on UIC60 at 1435 mm gauge leaves about 7 mm to flange contact, and the flange rises at
+    # about 70 deg: held 20 mm sideways, the wheelset climbs until one flange tip rests on its
+    # rail and the other wheel is lifted -- a derailed start, not an equilibrium
+    from raildyn.errors import ContactError
+
+    model = VehicleModel(Assembly.from_vehicle(Vehicle.from_yaml("vehicles/single_wheelset.yaml")),
+                         Track.from_yaml("tracks/straight_1km.yaml"), WheelRailSettings(pair=PAIR), speed=10.0)
+    model.static_equilibrium(lateral_displacement=3 * MM)          # on the treads: found
+    with pytest.raises(ContactError, match="wheelset_1 right wheel off its rail"):
+        model.static_equilibrium(lateral_displacement=20 * MM)
+
+
 @pytest.mark.parametrize("creep_model", ["kalker-linear", "shen-hedrick-elkins"])
 def test_quasi_static_spin_balances_the_moments_about_the_axle(creep_model):
     # the quasi-static spin of a shifted, yawed wheelset is where the dynamic model's spin

@@ -355,8 +355,9 @@ def _window_mean(slope, y, domain, at_point):
     u = np.abs(y)
     a, b = np.maximum(u - CURVATURE_WINDOW, domain[0]), np.minimum(u + CURVATURE_WINDOW, domain[1])
     span = b - a
+    slope_a, slope_b = np.split(slope(np.concatenate([a, b])), 2)   # one table look-up for both ends
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = (slope(b) - slope(a)) / span
+        mean = (slope_b - slope_a) / span
     return np.where(span > 0.0, mean, at_point)
 
 
