@@ -78,9 +78,12 @@ def _secant(x0, m0, x1, m1, limit):
 
 def cross(a, b) -> np.ndarray:
     """a x b over the last axis (np.cross is slow for the many small arrays of the right-hand side)."""
-    a, b = np.broadcast_arrays(a, b)
-    return np.stack([a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1], a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2],
-                     a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]], -1)
+    a, b = np.asarray(a), np.asarray(b)
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
 
 def small_rotation(roll, pitch, yaw) -> np.ndarray:
@@ -378,6 +381,8 @@ class VehicleModel:
         f_normal = N[:, None] * normal
         if self.creep_enabled and points.size:
             ellipse = hertz_contact(A, B, N, wr.youngs_modulus, wr.poisson)
+            creep_of = self.creep.prepare(ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N, wr.friction,
+                                          self.shear_modulus, wr.poisson, rolling_speed=self.speed)
             spin_velocity = cross(axle, arm)  # point velocity per unit spin perturbation
 
             def creep_forces(delta):
@@ -388,8 +393,7 @@ class VehicleModel:
                 xi_x, xi_y, phi = creepages(np.einsum("...ki,ki->...k", velocity, t_long),
                                             np.einsum("...ki,ki->...k", velocity, t_lat),
                                             np.einsum("...ki,ki->...k", omega, normal), self.speed)
-                creep = self.creep.forces(xi_x, xi_y, phi, ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N,
-                                          wr.friction, self.shear_modulus, wr.poisson, rolling_speed=self.speed)
+                creep = creep_of(xi_x, xi_y, phi)
                 return creep.longitudinal[..., None] * t_long + creep.lateral[..., None] * t_lat, creep.spin_moment
 
             if self.spin_states:

@@ -70,7 +70,7 @@ def test_manchester_s_curve_has_the_table_8_values():
     assert scenario.duration == 19.0 and scenario.distance is None
     # start: auto puts the rear wheelset at s = 0
     assert scenario.start_auto and scenario.start + min(w.x for w in scenario.vehicle.wheelsets) == 0.0
-    assert scenario.solver.method == "RK45" and scenario.solver.rtol == 1e-4
+    assert scenario.solver.method == "ROS34PW2" and scenario.solver.rtol == 1e-4
     assert scenario.solver.max_step == scenario.solver.output_step == 0.01
     assert scenario.derailment.flange_margin == 0.5e-3 and scenario.derailment.wheel_lift_time == 0.05
     assert scenario.output_folder == Path("results/manchester_s_curve")

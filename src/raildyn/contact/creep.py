@@ -345,8 +345,9 @@ class CreepModel:
        already broadcast and valid, with positive semi-axes and normal force (the public
        :meth:`forces` sets the points without contact to zero itself).
 
-    :meth:`forces` checks and broadcasts the inputs, raises :class:`~raildyn.errors.ContactError`
-    on invalid values, counts ``calls`` and ``points``, and calls ``_forces_impl``.
+    :meth:`forces` (and :meth:`prepare`, for many creepages of the same contacts) checks and
+    broadcasts the inputs, raises :class:`~raildyn.errors.ContactError` on invalid values, counts
+    ``calls`` and ``points``, and calls ``_forces_impl``.
     """
 
     name = ""
@@ -397,25 +398,43 @@ class CreepModel:
         CreepForces
             ``F_x``, ``F_y`` [N] and ``M_z`` [N m], opposing the creepages.
         """
+        return self.prepare(semi_axis_longitudinal, semi_axis_lateral, normal_force, friction, shear_modulus,
+                            poisson, rolling_speed)(longitudinal_creepage, lateral_creepage, spin_creepage)
+
+    def prepare(self, semi_axis_longitudinal, semi_axis_lateral, normal_force, friction,
+                shear_modulus=SHEAR_MODULUS_STEEL, poisson=POISSON_STEEL, rolling_speed=None):
+        """The creep forces of fixed contacts as a function of their creepages: returns
+        ``evaluate(xi_x, xi_y, phi) -> CreepForces``, the creepages broadcast against the contacts
+        (leading axes: several trials of one set of contacts). The contacts are checked and Kalker's
+        coefficients computed once, not at every trial. Arguments as in :meth:`forces`."""
         if self.needs_rolling_speed and rolling_speed is None:
             raise OptionError(f"creep model {self.name!r} with options {self.settings} needs rolling_speed [m/s]")
-        names = ("longitudinal_creepage", "lateral_creepage", "spin_creepage", "semi_axis_longitudinal",
-                 "semi_axis_lateral", "normal_force", "friction", "shear_modulus", "poisson", "rolling_speed")
-        given = (longitudinal_creepage, lateral_creepage, spin_creepage, semi_axis_longitudinal, semi_axis_lateral,
-                 normal_force, friction, shear_modulus, poisson, 0.0 if rolling_speed is None else rolling_speed)
+        names = ("semi_axis_longitudinal", "semi_axis_lateral", "normal_force", "friction", "shear_modulus", "poisson",
+                 "rolling_speed")
+        given = (semi_axis_longitudinal, semi_axis_lateral, normal_force, friction, shear_modulus, poisson,
+                 0.0 if rolling_speed is None else rolling_speed)
         values = np.broadcast_arrays(*(np.asarray(value, float) for value in given))
         _check_inputs(dict(zip(names, values)))
-        xi_x, xi_y, phi, a, b, force, mu, modulus, nu, speed = values
-        self.calls += 1
-        self.points += xi_x.size
+        a, b, force, mu, modulus, nu, speed = values
         contact = (force > 0.0) & (a > 0.0) & (b > 0.0)
         if self.saturates:
             contact &= mu > 0.0
         a, b, force, mu = (np.where(contact, value, 1.0) for value in (a, b, force, mu))
-        c11, c22, c23, c33 = kalker_coefficients(a / b, nu)
-        state = ContactState(xi_x, xi_y, phi, a, b, force, mu, modulus, c11, c22, c23, c33,
-                             None if rolling_speed is None else speed)
-        return CreepForces(*(np.where(contact, value, 0.0) for value in self._forces_impl(state)))
+        coefficients = kalker_coefficients(a / b, nu)
+
+        def evaluate(longitudinal_creepage, lateral_creepage, spin_creepage) -> CreepForces:
+            creepages = [np.asarray(value, float) for value in (longitudinal_creepage, lateral_creepage, spin_creepage)]
+            for name, value in zip(("longitudinal_creepage", "lateral_creepage", "spin_creepage"), creepages):
+                if not np.all(np.isfinite(value)):
+                    raise ContactError(f"creep forces: {name} has non-finite values")
+            xi_x, xi_y, phi, *fixed = np.broadcast_arrays(*creepages, a, b, force, mu, modulus, *coefficients, speed,
+                                                          contact)
+            self.calls += 1
+            self.points += xi_x.size
+            state = ContactState(xi_x, xi_y, phi, *fixed[:-2], None if rolling_speed is None else fixed[-2])
+            return CreepForces(*(np.where(fixed[-1], value, 0.0) for value in self._forces_impl(state)))
+
+        return evaluate
 
     def _forces_impl(self, state: ContactState):
         raise NotImplementedError

@@ -164,6 +164,10 @@ class WheelRailPair:
         """b(y_r), b'(y_r), b''(y_r) [m, -, 1/m] of eq (13) from the table; NaN outside the rail."""
         return _mirrored(self._rail_table, y_r)
 
+    def rail_surface(self, y_r) -> np.ndarray:
+        """b(y_r) alone to within 1 nm (lattice samples of the gap); NaN outside the rail."""
+        return self._rail_table.value(np.abs(np.asarray(y_r, dtype=float)))
+
     def rail_slope(self, y_r) -> np.ndarray:
         """b'(y_r) alone (the inner loop of the contact search); NaN outside the rail."""
         y_r = np.asarray(y_r, dtype=float)

@@ -167,6 +167,6 @@ def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndar
     r, dr, _ = pair.wheel_radius(y)
     rot = _Rotation(R[index][:, None])
     x, Q, valid, _ = traced_root(rot, r, dr)
-    b, db, _ = pair.rail_height(config.lateral_displacement[index, None] + rot.r21 * x + rot.r22 * y - rot.r23 * Q)  # eq (35)
+    b = pair.rail_surface(config.lateral_displacement[index, None] + rot.r21 * x + rot.r22 * y - rot.r23 * Q)  # eq (35)
     gap = rot.r32 * y - rot.r33 * Q - b + config.vertical_position[index, None]   # D, eq (39)
     return np.where(valid & np.isfinite(gap), -gap, -np.inf), x

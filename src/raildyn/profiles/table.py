@@ -32,6 +32,8 @@ _ONE_SIDED = 1e-8
 #: how many times smaller the cells of a steep turn are
 _REFINE = 8
 _EXPONENTS = np.arange(6)
+#: [m] the accuracy of :meth:`HermiteTable.value`
+_VALUE_TOLERANCE = 1e-9
 
 ExactFunction = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 
@@ -97,11 +99,13 @@ class HermiteTable:
         self._section_last = counts - 1
         self._exact_cells = ~np.isfinite(self._powers.sum(axis=(0, 1)))
         self._exact_slope_cells = self._exact_cells.copy()
+        self._exact_value_cells = self._exact_cells.copy()
         for fraction in (0.25, 0.5, 0.75):
             inner = a + fraction * h
             (f, df, ddf), truth = self(inner), exact(inner)
             slope_missed = np.abs(df - truth[1]) > 1e-9 * (1 + np.abs(truth[1]))
             self._exact_slope_cells |= slope_missed
+            self._exact_value_cells |= ~(np.abs(f - truth[0]) <= _VALUE_TOLERANCE)
             self._exact_cells |= (np.abs(f - truth[0]) > 1e-12) | slope_missed | (
                 np.abs(ddf - truth[2]) > 1e-4 * (1 + np.abs(truth[2])))
 
@@ -131,6 +135,18 @@ class HermiteTable:
         if exact.any():
             df[exact] = self.exact(x[exact])[1]
         return df
+
+    def value(self, x) -> np.ndarray:
+        """f(x) alone to within _VALUE_TOLERANCE, for callers that sample f on a lattice: exact
+        only where the polynomial misses even that (the steep turns' cells that miss 1e-12 m
+        mostly miss by 0.1 nm); NaN outside the table."""
+        x = np.asarray(x, dtype=float)
+        cell, s, exact = self._locate(x, self._exact_value_cells)
+        c0, c1, c2, c3, c4, c5 = self._powers[0][:, cell]
+        f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        if exact.any():
+            f[exact] = self.exact(x[exact])[0]
+        return f
 
     def __call__(self, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(f, f', f'') at x [m]; NaN outside the table."""

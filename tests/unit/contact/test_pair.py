@@ -72,6 +72,21 @@ def test_rail_surface_matches_independent_rotation(laying_angle):
 
 
 @pytest.mark.parametrize("laying_angle", LAYING_ANGLES)
+def test_rail_surface_alone_is_within_a_nanometre_of_the_exact_head(laying_angle):
+    # rail_surface (b alone, for the contact patches' lattices) against the exact inversion of the
+    # rotated head, on both rails and over the whole head: the gauge face's steep turn included
+    pair = WheelRailPair(laying_angle=laying_angle)
+    lo, hi = pair.rail_domain
+    y = np.linspace(lo, hi, 100001)
+    exact = pair.rail_height_exact(y)[0]
+    assert np.all(np.isfinite(exact[1:-1]))
+    for side in (1.0, -1.0):
+        b = pair.rail_surface(side * y)
+        assert np.array_equal(np.isnan(b), np.isnan(exact))
+        assert np.nanmax(np.abs(b - exact)) < 1e-9
+
+
+@pytest.mark.parametrize("laying_angle", LAYING_ANGLES)
 def test_crown_inclination_equals_laying_angle(laying_angle):
     # at the top of rail the surface is horizontal; the crown (R300) rotated by atan(alpha_p)
     # makes the upright axis point u=0 lie on a slope of -alpha_p... checked through b' at the top
