@@ -58,7 +58,7 @@ from .contact import backend_for
 from .contact.base import make_configuration
 from .contact.patches import region_contacts
 from .contact.creep import creepages, get_creep_model
-from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_contact, hertz_stiffness, normal_force, relative_curvatures
+from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_geometry, hertz_loaded, normal_force, relative_curvatures
 from .errors import ContactError, OptionError
 
 GRAVITY = 9.81  # [m/s^2]
@@ -375,12 +375,13 @@ class VehicleModel:
         A, B = relative_curvatures(points.wheel_curvature[:, 0], points.wheel_curvature[:, 1],
                                    points.rail_curvature[:, 0], points.rail_curvature[:, 1])
         B = np.maximum(B, _MIN_CURVATURE)
-        K = hertz_stiffness(A, B, wr.youngs_modulus, wr.poisson)
+        geometry = hertz_geometry(A, B, wr.youngs_modulus, wr.poisson)
+        K = geometry.stiffness
         N = normal_force(points.penetration, penetration_rate, K, K * wr.normal_damping)
         axle = kin["axle"][wheelset]
         f_normal = N[:, None] * normal
         if self.creep_enabled and points.size:
-            ellipse = hertz_contact(A, B, N, wr.youngs_modulus, wr.poisson)
+            ellipse = hertz_loaded(geometry, N)
             creep_of = self.creep.prepare(ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N, wr.friction,
                                           self.shear_modulus, wr.poisson, rolling_speed=self.speed)
             spin_velocity = cross(axle, arm)  # point velocity per unit spin perturbation

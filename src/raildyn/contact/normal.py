@@ -216,10 +216,24 @@ def hertz_contact(curvature_longitudinal, curvature_lateral, normal_force,
     ContactError
         If a curvature is not positive or a normal force is negative.
     """
+    return hertz_loaded(hertz_geometry(curvature_longitudinal, curvature_lateral, youngs_modulus, poisson), normal_force)
+
+
+def hertz_geometry(curvature_longitudinal, curvature_lateral, youngs_modulus=YOUNGS_MODULUS_STEEL,
+                   poisson=POISSON_STEEL):
+    """The part of the Hertz solution that does not depend on the load: the ellipse's eccentricity
+    and size per N^(1/3), and the stiffness K of N = K delta^1.5 (``.stiffness`` [N/m^1.5]).
+    For a caller that needs K before it knows N, then the ellipse (:func:`hertz_loaded`): the
+    eccentricity is solved once. Parameters and errors as :func:`hertz_contact`."""
+    return _ellipse_geometry(curvature_longitudinal, curvature_lateral, youngs_modulus, poisson)
+
+
+def hertz_loaded(geometry, normal_force) -> HertzContact:
+    """The Hertz contact of a :func:`hertz_geometry` under normal forces ``N >= 0`` [N]."""
     normal_force = np.asarray(normal_force, float)
     if np.any(~(normal_force >= 0.0)):
         raise ContactError(f"Hertz contact needs normal forces >= 0 N; got {float(np.min(normal_force))!r}")
-    return _loaded(_ellipse_geometry(curvature_longitudinal, curvature_lateral, youngs_modulus, poisson), normal_force)
+    return _loaded(geometry, normal_force)
 
 
 def hertz_contact_from_penetration(curvature_longitudinal, curvature_lateral, penetration,
