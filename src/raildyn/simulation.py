@@ -22,8 +22,8 @@ at 40 km/h. The methods:
   finite-difference Jacobian is reused for hundreds of steps -- a W-method keeps its order with
   any such matrix, so the Jacobian only has to hold the stiff contact modes. Where nothing changes
   fast (straight track, steady curving) its steps reach ``max_step``; where contacts come and go
-  they shrink to 1-2 ms, as the non-smooth contact forces ask. Measured on the S-curve with DIFF
-  (19 s): 6,681 steps, 38,498 right-hand sides, 93 Jacobians; it agrees with RK45 to 0.015 mm
+  they shrink to 1-2 ms (docs/theory.md says what holds them there). Measured on the S-curve with DIFF
+  (19 s): 6,876 steps, 39,063 right-hand sides, 95 Jacobians; it agrees with RK45 to 0.02 mm
   in the car body and 0.7 % of the peak Q and Y.
 - ``RK45`` (explicit Dormand-Prince, also ``DOP853``): no Jacobian; its steps are limited by
   stability to 1-2.5 ms everywhere (the contact bounce) and shrink as 1/V at low speed. The same
