@@ -524,13 +524,17 @@ class VehicleModel:
     def _check_seated(self, record, lateral_displacement):
         """Raise ContactError unless every wheel of the equilibrium bears on its rail: shifted far
         enough sideways, a wheelset can balance on one flange with the other wheel in the air,
-        which is a derailed start, not an equilibrium to run from."""
+        which is a derailed start, not an equilibrium to run from. The same happens on a curve,
+        where the lateral positions held at zero deflect the secondary suspension by the car body's
+        versine (237 mm on R190 for the Manchester Wagon's 19 m between bogie centres)."""
         for j, body in enumerate(self.a.wheelsets):
             for right, side in ((False, "left"), (True, "right")):
                 pick = (record["wheelset"] == j) & (record["right"] == right)
                 if not np.any(record["normal_force"][pick] > 0.0):
                     raise ContactError(f"static equilibrium not found: {self.a.names[body]} {side} wheel off its rail "
-                                       f"with the vehicle shifted {1e3 * lateral_displacement:g} mm sideways")
+                                       f"with the vehicle shifted {1e3 * lateral_displacement:g} mm sideways (the "
+                                       f"equilibrium holds every body on its track frame's centre line: start "
+                                       f"on straight track)")
 
     def _scale(self):
         """Residual weights turning accelerations into comparable forces (mass, inertia)."""
