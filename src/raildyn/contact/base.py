@@ -35,9 +35,6 @@ SIDES = {"left": 1.0, "right": -1.0}
 #: [rad] largest |yaw| and |roll| a search accepts: ten times the paper's Table 1 range (pi/180),
 #: far beyond derailment. Beyond 90 deg the left wheel would stand over the right rail.
 MAX_ANGLE = 0.2
-#: [m] half-width of the lateral window over which the profiles' curvatures are averaged for the
-#: Hertz contact (:func:`make_points`)
-CURVATURE_WINDOW = 1.0e-3
 
 
 @dataclass(frozen=True)
@@ -328,10 +325,10 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     # arcs join with jumps of curvature (UIC60's R80/R300 join: 12.6 to 3.3 1/m), where the
     # curvature at the point alone would make the Hertz constant K jump 15-fold as a contact
     # crosses the join. The lateral curvatures are therefore the means of r'' and b'' over
-    # +-CURVATURE_WINDOW about the point, less than a tread patch's half-width (2-6 mm): the same
-    # as at the point inside an arc, continuous across a join.
-    ddr = _window_mean(lambda u: pair.wheel_radius(u)[1], wheel[:, 1], pair.wheel_domain, ddr)
-    ddb = _window_mean(pair.rail_slope, rail_xy[:, 1], pair.rail_domain, ddb)
+    # +-CURVATURE_WINDOW (pair.py) about the point, less than a tread patch's half-width (2-6 mm):
+    # the same as at the point inside an arc, continuous across a join.
+    ddr = pair.wheel_mean_second_derivative(wheel[:, 1])
+    ddb = pair.rail_mean_second_derivative(rail_xy[:, 1])
     slope = np.sqrt(1.0 + db**2)
     normal = columns(0.0, -db / slope, 1.0 / slope)  # eq (17)
     wheel_slope = np.sqrt(1.0 + dr**2)
@@ -346,19 +343,6 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     )
     order = np.lexsort((np.abs(rail[:, 1]), points.config))
     return points if (order[1:] > order[:-1]).all() else points.select(order)
-
-
-def _window_mean(slope, y, domain, at_point):
-    """Mean of f'' over [y - w, y + w] (w = CURVATURE_WINDOW) cut to the profile's domain,
-    (f'(b) - f'(a)) / (b - a), for a profile mirrored about y = 0 (f'' even); ``slope`` is f' of
-    the left side, ``domain`` its range, ``at_point`` f''(y), kept where the window is empty."""
-    u = np.abs(y)
-    a, b = np.maximum(u - CURVATURE_WINDOW, domain[0]), np.minimum(u + CURVATURE_WINDOW, domain[1])
-    span = b - a
-    slope_a, slope_b = np.split(slope(np.concatenate([a, b])), 2)   # one table look-up for both ends
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mean = (slope_b - slope_a) / span
-    return np.where(span > 0.0, mean, at_point)
 
 
 _INSTANCES: "weakref.WeakKeyDictionary[WheelRailPair, dict]" = weakref.WeakKeyDictionary()

@@ -4,7 +4,8 @@ across a join of arcs, where they are the mean over the window about the point."
 import numpy as np
 
 from raildyn.contact import WheelRailPair
-from raildyn.contact.base import CURVATURE_WINDOW, make_configuration, make_points
+from raildyn.contact.base import make_configuration, make_points
+from raildyn.contact.pair import CURVATURE_WINDOW
 
 PAIR = WheelRailPair(laying_angle=1 / 40)
 
