@@ -19,8 +19,9 @@ with J the lagged Jacobian and no df/dt term: the time is treated as a state who
 taken as zero, which a W-method allows. The step size follows the usual controller on the error
 norm (exponent 1/3). J is estimated by finite differences, columns grouped by the sparsity pattern
 (columns touching disjoint rows share one evaluation), and re-estimated when a step is rejected
-with a Jacobian older than that step, or after ``jacobian_age`` accepted steps. Dense output:
-cubic Hermite interpolation between the step's end points and derivatives.
+with a Jacobian at least ``min_jacobian_age`` accepted steps old, and after ``jacobian_age``
+accepted steps. Dense output: cubic Hermite interpolation between the step's end points and
+derivatives.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ import numpy as np
 import scipy.linalg
 from scipy.integrate import DenseOutput, OdeSolver
 
-# ROS34PW2 (Rang and Angermann 2005, table 4.2), in the form of Hairer and Wanner
+# ROS34PW2 (Rang and Angermann 2005), in the form of Hairer and Wanner; tests/unit/test_rosenbrock.py
+# checks its order, with any Jacobian, and its stability function
 GAMMA = 4.3586652150845900e-01
 ALPHA = np.array([[0.0, 0.0, 0.0, 0.0],
                   [8.7173304301691801e-01, 0.0, 0.0, 0.0],
