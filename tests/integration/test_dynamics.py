@@ -99,6 +99,27 @@ def test_free_wheelset_oscillates_with_klingels_wavelength():
     assert abs(wavelength / expected - 1) < 0.05, (wavelength, expected, conicity)
 
 
+def test_rosenbrock_and_dormand_prince_agree_through_a_flange_impact():
+    # the wagon's leading wheelset runs into the S-curve's first R = 190 m curve (no transition)
+    # and strikes its flange: ROS34PW2 (reused Jacobian) and RK45 (explicit), each at rtol 1e-4,
+    # give the same motion and wheel forces (independent integrations of the same equations)
+    from raildyn.scenario import compare_results
+
+    vehicle = Vehicle.from_yaml("vehicles/manchester_wagon.yaml")
+    runs = [simulate(Assembly.from_vehicle(vehicle), Track.from_yaml("tracks/s_curve_r190.yaml"),
+                     WheelRailSettings(pair=PAIR, creep_model="shen-hedrick-elkins"), speed=40 / 3.6, duration=1.0,
+                     start=32.0, solver=SolverSettings(method=method)) for method in ("ROS34PW2", "RK45")]
+    for run in runs:
+        assert run.success, run.message
+    Y = runs[1]["wheelset_1.left.Y [N]"]
+    assert np.max(np.abs(Y)) > 20e3                       # the flange impact happened in the window
+    row = compare_results(runs, wheel="wheelset_1.left")[1]
+    assert row["lateral_displacement [mm]"] < 0.01
+    assert row["Q [%]"] < 2.0 and row["Y [%]"] < 2.0
+    lateral = [run["wheelset_1.lateral_displacement [m]"] for run in runs]
+    assert np.sqrt(np.mean((lateral[0] - lateral[1]) ** 2)) < 0.02 * MM
+
+
 @pytest.mark.slow
 def test_steady_curving_balances_the_centrifugal_force():
     # the Manchester Wagon enters a long R = 190 m right-hand curve (no cant) at 40 km/h; once the

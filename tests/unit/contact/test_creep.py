@@ -350,3 +350,22 @@ def test_forces_oppose_pure_creepage(name, creepage, lateral, a, b, load):
     result = get_creep_model(name).forces(xi_x, xi_y, 0.0, a, b, load, MU)
     assert result.longitudinal * xi_x <= 0.0 and result.lateral * xi_y <= 0.0
     assert all(np.isfinite(v) for v in result)
+
+
+@pytest.mark.parametrize("name", sorted(CREEP_MODELS))
+def test_prepared_contacts_give_each_trial_the_forces_of_its_own_call(name):
+    # prepare() fixes the contacts once; trials of creepages stacked on a leading axis must give,
+    # row by row, what a separate forces() call with the same creepages gives
+    model = get_creep_model(name)
+    a, b = wheel_rail_ellipse()
+    loads = np.array([LOAD, 0.3 * LOAD, 0.0])
+    axes_a, axes_b = np.array([a, 0.7 * a, a]), np.array([b, 0.8 * b, b])
+    xi_x = np.array([[1e-4, -2e-3, 1e-3], [5e-3, 3e-4, -1e-3]])
+    xi_y = np.array([[-3e-4, 1e-3, 0.0], [2e-3, -4e-3, 1e-3]])
+    phi = np.array([[0.1, -0.5, 0.2], [0.0, 1.0, -0.3]])
+    trials = model.prepare(axes_a, axes_b, loads, MU, G, NU, rolling_speed=11.0)(xi_x, xi_y, phi)
+    for row in range(2):
+        alone = model.forces(xi_x[row], xi_y[row], phi[row], axes_a, axes_b, loads, MU, G, NU, rolling_speed=11.0)
+        for got, expected in zip(trials, alone):
+            assert np.array_equal(got[row], expected)
+    assert all(np.all(value[:, 2] == 0.0) for value in trials)     # the unloaded contact carries nothing
