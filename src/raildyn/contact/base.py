@@ -315,12 +315,13 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     points' (x_r, y_r) (k, 2) in the auxiliary frame and the normal penetrations (k,) [m]: adds
     the rail surface height, the rail normal (eq 17), the contact angle, the rolling radius and
     the principal curvatures, and orders each configuration's points by |y_r|. ``profiles``: the
-    caller's (r, r', r'') at the wheel points and (b, b', b'') at the rail points, if it has them."""
+    caller's (r, r') at the wheel points and (b, b') at the rail points, if it has them (the
+    curvatures take the window means of r'' and b'', below)."""
     if profiles is None:
-        r, dr, ddr = pair.wheel_radius(wheel[:, 1])
-        b, db, ddb = pair.rail_height(rail_xy[:, 1])
+        r, dr, _ = pair.wheel_radius(wheel[:, 1])
+        b, db, _ = pair.rail_height(rail_xy[:, 1])
     else:
-        r, dr, ddr, b, db, ddb = profiles
+        r, dr, b, db = profiles
     # Hertz theory takes each surface's curvature constant over the contact patch; the profiles'
     # arcs join with jumps of curvature (UIC60's R80/R300 join: 12.6 to 3.3 1/m), where the
     # curvature at the point alone would make the Hertz constant K jump 15-fold as a contact

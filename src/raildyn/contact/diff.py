@@ -286,7 +286,7 @@ class Diff(ScalarEquationBackend):
         rail_xy = columns(rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y)  # eq (35)
         gap = rot.r32 * t.y - rot.r33 * t.Q - t.b                          # D with Gz = 0, eq (39)
         return points_from_gaps(self.pair, config, index, wheel, rail_xy, gap, t.db,
-                                (t.r, t.dr, t.ddr, t.b, t.db, t.ddb))
+                                (t.r, t.dr, t.b, t.db))
 
     def minima(self, config: Configuration, R: np.ndarray, chunk: slice = slice(None)):
         """The valid minima of D of the configurations in ``chunk``: their configuration indices,

@@ -124,7 +124,7 @@ def _saddle_shares(pair, config: Configuration, R, index, y, h) -> np.ndarray:
     """The depth [m] each hump leaves to its neighbours (step 3); humps at wheel coordinates y_w
     [m] with depths h [m] of configurations ``index``, ordered by configuration and y_w. For
     neighbours i, j with the saddle s between them (the least h on the lattice between them, at
-    least 0) and prominences p_i = g_i - s, p_j = g_j - s, hump i leaves s p_j / (p_i + p_j); a
+    least 0) and prominences p_i = h_i - s, p_j = h_j - s, hump i leaves s p_j / (p_i + p_j); a
     hump with neighbours on both sides leaves the larger of its two shares."""
     shares = np.zeros(index.size)
     pair_at = np.flatnonzero(index[1:] == index[:-1])      # humps pair_at, pair_at + 1 are neighbours
