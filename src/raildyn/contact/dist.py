@@ -68,7 +68,8 @@ import numpy as np
 
 from ..errors import ContactError
 from .base import Configuration, ContactPoints, make_points, register
-from .diff import difference_derivatives, trace_at, _CHUNK, _REFINE_STEPS, Diff, ScalarEquationBackend, _Rotation, chunks
+from .diff import difference_derivatives, trace_at, _CHUNK, Diff, ScalarEquationBackend, _Rotation, chunks
+from .diff_search import REFINE_STEPS as _REFINE_STEPS
 
 _ROOT_TOLERANCE = 1e-10     # [m] |F| (or |d2|) at an accepted root; F is a length
 _REFINE_TOLERANCE = 1e-12   # [m] |F| at which the refinement stops

@@ -92,17 +92,17 @@ class WheelRailPair:
         self._theta = np.arctan(self.laying_angle)
         self._place_rail()
         lo, hi = self.wheel_domain
-        self._wheel_table = HermiteTable(self._wheel_offset, [lo, *self.wheel_breakpoints, hi])
+        self.wheel_table = HermiteTable(self._wheel_offset, [lo, *self.wheel_breakpoints, hi])
 
     # ----------------------------------------------------------------- wheel, eq (9)
     def wheel_radius(self, y_w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """r(y_w), r'(y_w), r''(y_w) [m, -, 1/m] of eq (9) from the table; NaN outside the wheel."""
-        f, df, ddf = _mirrored(self._wheel_table, y_w)
+        f, df, ddf = self.wheel_table(y_w, even=True)
         return self.nominal_radius + f, df, ddf
 
     def wheel_mean_second_derivative(self, y_w) -> np.ndarray:
         """The mean of r'' [1/m] over +-CURVATURE_WINDOW about points y_w [m] on the wheel."""
-        return _window_mean(self._wheel_table, y_w, self.wheel_domain)
+        return _window_mean(self.wheel_table, y_w, self.wheel_domain)
 
     def wheel_radius_exact(self, y_w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """r(y_w), r'(y_w), r''(y_w) evaluated on the profile's sections."""
@@ -165,27 +165,26 @@ class WheelRailPair:
         U_hi = float(self._rotated(np.array([u_hi]))[0][0])
         self._rail_domain = (self._y_of_U(U_hi), self._y_of_U(U_lo))
         lo, hi = self._rail_domain
-        self._rail_table = HermiteTable(self._rail_left, [lo, *self.rail_breakpoints, hi])
+        self.rail_table = HermiteTable(self._rail_left, [lo, *self.rail_breakpoints, hi])
 
     def _y_of_U(self, U):
         return 0.5 * self.gauge + self._U_gauge - U
 
     def rail_height(self, y_r) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """b(y_r), b'(y_r), b''(y_r) [m, -, 1/m] of eq (13) from the table; NaN outside the rail."""
-        return _mirrored(self._rail_table, y_r)
+        return self.rail_table(y_r, even=True)
 
     def rail_surface(self, y_r) -> np.ndarray:
         """b(y_r) alone to within 1 nm (lattice samples of the gap); NaN outside the rail."""
-        return self._rail_table.value(np.abs(np.asarray(y_r, dtype=float)))
+        return self.rail_table.value(y_r, even=True)
 
     def rail_mean_second_derivative(self, y_r) -> np.ndarray:
         """The mean of b'' [1/m] over +-CURVATURE_WINDOW about points y_r [m] on the rail."""
-        return _window_mean(self._rail_table, y_r, self.rail_domain)
+        return _window_mean(self.rail_table, y_r, self.rail_domain)
 
     def rail_slope(self, y_r) -> np.ndarray:
         """b'(y_r) alone (the inner loop of the contact search); NaN outside the rail."""
-        y_r = np.asarray(y_r, dtype=float)
-        return np.sign(y_r) * self._rail_table.slope(np.abs(y_r))
+        return self.rail_table.slope(y_r, even=True)
 
     def rail_height_exact(self, y_r) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """b(y_r), b'(y_r), b''(y_r) by Newton inversion of the rotated head; NaN outside the rail."""

@@ -55,7 +55,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import Configuration, ContactPoints, points_from_minima
-from .diff import _Rotation, traced_root
+from .diff_search import interpenetration
 
 #: [m] spacing and half-width of the samples of h around each point (step 1)
 STEP, REACH = 0.5e-3, 12.0e-3
@@ -162,11 +162,7 @@ def _peak(y, h, step) -> np.ndarray:
 
 def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndarray, np.ndarray]:
     """h(y) = -D [m] (eq 39 with Gz) at wheel coordinates y_w (k, m) [m] of the configurations
-    ``index`` (k,), on the x_w of least D there (the root of eq 46 that DIFF traces, dD/dx = 0),
-    and that x_w; h is -inf where that x_w does not exist."""
-    r, dr, _ = pair.wheel_radius(y)
-    rot = _Rotation(R[index][:, None])
-    x, Q, valid, _ = traced_root(rot, r, dr)
-    b = pair.rail_surface(config.lateral_displacement[index, None] + rot.r21 * x + rot.r22 * y - rot.r23 * Q)  # eq (35)
-    gap = rot.r32 * y - rot.r33 * Q - b + config.vertical_position[index, None]   # D, eq (39)
-    return np.where(valid & np.isfinite(gap), -gap, -np.inf), x
+    ``index`` (k,), on the x_w of least D there, and that x_w (diff_search.interpenetration)."""
+    y = np.ascontiguousarray(y, dtype=float)
+    return interpenetration(R[index], config.lateral_displacement[index], config.vertical_position[index], y,
+                            pair.wheel_table.kernel_arrays(), pair.nominal_radius, pair.rail_table.kernel_arrays("value"))

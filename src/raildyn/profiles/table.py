@@ -21,9 +21,12 @@ function instead, so speed is not bought with accuracy.
 
 from __future__ import annotations
 
+import itertools
+import weakref
 from typing import Callable, Sequence
 
 import numpy as np
+from numba import njit, objmode
 
 #: [m] how far inside a section the values of its end nodes are evaluated (then Taylor-carried to
 #: the join), so that they are that section's one-sided values even where the caller's change of
@@ -31,9 +34,12 @@ import numpy as np
 _ONE_SIDED = 1e-8
 #: how many times smaller the cells of a steep turn are
 _REFINE = 8
-_EXPONENTS = np.arange(6)
 #: [m] the accuracy of :meth:`HermiteTable.value`
 _VALUE_TOLERANCE = 1e-9
+
+#: the tables by key, for the compiled evaluation's exact fallback (:func:`table_point`)
+_TABLES: "weakref.WeakValueDictionary[int, HermiteTable]" = weakref.WeakValueDictionary()
+_KEYS = itertools.count()
 
 ExactFunction = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 
@@ -45,6 +51,8 @@ class HermiteTable:
     def __init__(self, exact: ExactFunction, joins: Sequence[float], step: float = 5.0e-6):
         joins = np.asarray(joins, dtype=float)
         self.exact = exact
+        self._key = next(_KEYS)
+        _TABLES[self._key] = self
         self.lo, self.hi = joins[0], joins[-1]
         self._build(joins, np.full(joins.size - 1, step), np.ones(joins.size, dtype=bool))
         # runs of cells whose f' misses (steep turns) become sections of cells _REFINE times smaller
@@ -89,17 +97,16 @@ class HermiteTable:
         C = h**2 * c1 - 2 * c2_
         # f(s) = sum_k c_k s^k on s in [0, 1] matching (f, h f', h^2 f'') at both ends
         c = (c0_, c1_, c2_, 10 * P - 4 * M + 0.5 * C, -15 * P + 7 * M - C, 6 * P - 3 * M + 0.5 * C)
-        # one column per cell: the coefficients of f, of f' (d/dx = d/ds / h) and of f'' in s
+        # per cell the coefficients in s of f (6), of f' (d/dx = d/ds / h) and of f'' (zero-padded)
         slope = [k * c[k] / h for k in range(1, 6)]
-        self._slope_columns = np.array(slope)
         curvature = [(k * (k - 1)) * c[k] / h**2 for k in range(2, 6)]
         zero = np.zeros_like(h)
-        # [quantity, power of s, cell]: f = sum_k [0, k] s^k, f' = sum_k [1, k] s^k, f'' = sum_k [2, k] s^k
-        self._powers = np.array([c, [*slope, zero], [*curvature, zero, zero]])
+        self._coefficients = np.ascontiguousarray(np.array([c, [*slope, zero], [*curvature, zero, zero]]).transpose(2, 0, 1))
         self._section_last = counts - 1
-        self._exact_cells = ~np.isfinite(self._powers.sum(axis=(0, 1)))
+        self._exact_cells = ~np.isfinite(self._coefficients.sum(axis=(1, 2)))
         self._exact_slope_cells = self._exact_cells.copy()
         self._exact_value_cells = self._exact_cells.copy()
+        self._pack()
         for fraction in (0.25, 0.5, 0.75):
             inner = a + fraction * h
             (f, df, ddf), truth = self(inner), exact(inner)
@@ -108,58 +115,141 @@ class HermiteTable:
             self._exact_value_cells |= ~(np.abs(f - truth[0]) <= _VALUE_TOLERANCE)
             self._exact_cells |= (np.abs(f - truth[0]) > 1e-12) | slope_missed | (
                 np.abs(ddf - truth[2]) > 1e-4 * (1 + np.abs(truth[2])))
+            self._pack()
+
+    def _pack(self) -> None:
+        """The table's packed array for compiled code (the layout at _pack)."""
+        self._packed = _pack(self.lo, self.hi, self._inner_joins, self._section_start, self._section_step,
+                             self._section_last, self._section_offset,
+                             [self._exact_value_cells, self._exact_slope_cells, self._exact_cells],
+                             self._coefficients, self._key)
 
     @property
     def exact_share(self) -> float:
         """Fraction of cells evaluated by the exact function."""
         return float(np.mean(self._exact_cells))
 
-    def _locate(self, x, flags):
-        """Cell index, local coordinate s in [0, 1] (NaN outside) and the 'use exact' mask of ``flags``."""
-        inside = (x >= self.lo) & (x <= self.hi)
-        section = self._inner_joins.searchsorted(x, side="right")
-        t = np.where(inside, x - self._section_start[section], np.nan) / self._section_step[section]
-        local = np.minimum(np.where(inside, t, 0.0).astype(np.intp), self._section_last[section])
-        cell = self._section_offset[section] + local
-        return cell, t - local, flags[cell] & inside
-
-    def slope(self, x) -> np.ndarray:
-        """f'(x) alone, cheaper than the full evaluation (exact fallback only where f' itself
-        would miss); NaN outside the table."""
+    def _evaluate(self, x, kind: int, even: bool) -> list:
+        """The compiled evaluation of ``kind`` (_VALUE, _SLOPE or _ALL) at x (any shape), with the
+        exact function where the polynomial would miss it; ``even``: of f(|x|) (f' taken odd)."""
         x = np.asarray(x, dtype=float)
-        if x.ndim == 0:
-            return self.slope(x[None])[0]
-        cell, s, exact = self._locate(x, self._exact_slope_cells)
-        d1, d2, d3, d4, d5 = self._slope_columns[:, cell]
-        df = d1 + s * (d2 + s * (d3 + s * (d4 + s * d5)))
+        flat = np.ravel(x)
+        out, exact = _table_kernel(flat, even, (self._packed, kind))
         if exact.any():
-            df[exact] = self.exact(x[exact])[1]
-        return df
+            at = flat[exact]
+            truth = self.exact(np.abs(at) if even else at)
+            truth = (truth[0], truth[1] * (np.sign(at) if even else 1.0), truth[2])
+            for row, quantity in zip(out, (0,) if kind == _VALUE else (1,) if kind == _SLOPE else (0, 1, 2)):
+                row[exact] = truth[quantity]
+        return [row.reshape(x.shape) if x.ndim else row[0] for row in out]
 
-    def value(self, x) -> np.ndarray:
+    def slope(self, x, even: bool = False) -> np.ndarray:
+        """f'(x) alone, cheaper than the full evaluation (exact fallback only where f' itself
+        would miss); NaN outside the table. ``even``: the slope of f(|x|)."""
+        return self._evaluate(x, _SLOPE, even)[0]
+
+    def value(self, x, even: bool = False) -> np.ndarray:
         """f(x) alone to within _VALUE_TOLERANCE, for callers that sample f on a lattice: exact
         only where the polynomial misses even that (the steep turns' cells that miss 1e-12 m
-        mostly miss by 0.1 nm); NaN outside the table."""
-        x = np.asarray(x, dtype=float)
-        cell, s, exact = self._locate(x, self._exact_value_cells)
-        c0, c1, c2, c3, c4, c5 = self._powers[0][:, cell]
-        f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        if exact.any():
-            f[exact] = self.exact(x[exact])[0]
-        return f
+        mostly miss by 0.1 nm); NaN outside the table. ``even``: f(|x|)."""
+        return self._evaluate(x, _VALUE, even)[0]
 
-    def __call__(self, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(f, f', f'') at x [m]; NaN outside the table."""
-        x = np.asarray(x, dtype=float)
-        if x.ndim == 0:
-            return tuple(value[0] for value in self(x[None]))
-        cell, s, exact = self._locate(x, self._exact_cells)
-        # the three polynomials at once (3 numpy calls, not 24: the online search evaluates few points)
-        f, df, ddf = np.add.reduce(self._powers[:, :, cell] * s ** _EXPONENTS.reshape((6,) + (1,) * s.ndim), axis=1)
-        if exact.any():
-            for value, truth in zip((f, df, ddf), self.exact(x[exact])):
-                value[exact] = truth
-        return f, df, ddf
+    def __call__(self, x, even: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(f, f', f'') at x [m]; NaN outside the table. ``even``: of f(|x|), the mirror image
+        about x = 0 (f' odd)."""
+        return tuple(self._evaluate(x, _ALL, even))
+
+    def kernel_arrays(self, needs: str = "all") -> tuple:
+        """What compiled callers read the table from (:func:`table_point`'s ``table``). ``needs``:
+        "all" of (f, f', f''), or only the "slope" or the "value" (exact fallback only in the
+        cells where that one would miss, as :meth:`slope` and :meth:`value`)."""
+        return self._packed, {"all": _ALL, "slope": _SLOPE, "value": _VALUE}[needs]
+
+
+#: what :func:`_table_kernel` evaluates: f alone, f' alone, or (f, f', f'')
+_VALUE, _SLOPE, _ALL = 0, 1, 2
+
+
+# The packed layout of a table for compiled code (one float64 array: one argument, no tuple of
+# arrays to unpack at every call): a header [lo, hi, J inner joins, N cells, key], the joins (J),
+# per section (J + 1) its start, cell width, last local cell and first cell, the three flag rows
+# (N each, 1.0 = exact; the _VALUE, _SLOPE and _ALL kinds), then 18 coefficients per cell
+# (f: 6, f': 5 and a 0, f'': 4 and two 0; powers of s rising).
+_HEADER = 5
+
+
+def _pack(lo, hi, joins, start, step, last, offset, flags, coefficients, key) -> np.ndarray:
+    """The packed array of a table (layout above); ``flags`` (3, N) by kind."""
+    header = np.array([lo, hi, joins.size, coefficients.shape[0], key], dtype=float)
+    return np.concatenate([header, joins, start, step, last, offset, np.ravel(flags).astype(float), np.ravel(coefficients)])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _polynomial(x, table):
+    """(f, f', f'', flagged) of a table's polynomials at one point x (NaN and False outside);
+    ``table`` (packed array, kind) from :meth:`HermiteTable.kernel_arrays`; ``flagged`` where
+    the cell hands that kind to the exact function."""
+    packed, kind = table
+    if not (packed[0] <= x <= packed[1]):
+        return np.nan, np.nan, np.nan, False
+    joins, cells = int(packed[2]), int(packed[3])
+    section = np.searchsorted(packed[_HEADER:_HEADER + joins], x, side="right")
+    sections = _HEADER + joins
+    t = (x - packed[sections + section]) / packed[sections + joins + 1 + section]
+    local = min(int(t), int(packed[sections + 2 * (joins + 1) + section]))
+    cell = int(packed[sections + 3 * (joins + 1) + section]) + local
+    s = t - local
+    flags = sections + 4 * (joins + 1)
+    c = flags + 3 * cells + 18 * cell
+    f = packed[c] + s * (packed[c + 1] + s * (packed[c + 2] + s * (packed[c + 3] + s * (packed[c + 4] + s * packed[c + 5]))))
+    df = packed[c + 6] + s * (packed[c + 7] + s * (packed[c + 8] + s * (packed[c + 9] + s * packed[c + 10])))
+    ddf = packed[c + 12] + s * (packed[c + 13] + s * (packed[c + 14] + s * packed[c + 15]))
+    return f, df, ddf, packed[flags + kind * cells + cell] != 0.0
+
+
+@njit(cache=True, nogil=True)
+def table_point(x, table):
+    """(f, f', f'', flagged) of a table at one point x (NaN outside) by its polynomial, for
+    compiled callers (``table``: :meth:`HermiteTable.kernel_arrays`); ``flagged`` where the cell
+    hands the point to the exact function: the caller then repeats its work with
+    :func:`table_point_exact`, which has the same signature."""
+    return _polynomial(x, table)
+
+
+@njit(cache=True)
+def table_point_exact(x, table):
+    """(f, f', f'', False) of a table at one point x, by the exact function where the cell asks
+    for it (a call into Python: for the rare repeats of :func:`table_point`'s flagged work)."""
+    f, df, ddf, flagged = _polynomial(x, table)
+    if flagged:
+        with objmode(f="float64", df="float64", ddf="float64"):
+            f, df, ddf = _exact_point(int(table[0][4]), x)
+    return f, df, ddf, False
+
+
+def _exact_point(key: int, x: float) -> tuple[float, float, float]:
+    """The exact (f, f', f'') of the table registered as ``key`` at x (table_point's fallback)."""
+    return tuple(float(value[0]) for value in _TABLES[key].exact(np.array([x])))
+
+
+@njit(cache=True, nogil=True)
+def _table_kernel(x, even, table):
+    """The table at the points x (n,): rows (f) or (f') or (f, f', f'') by its kind (NaN outside;
+    ``table`` from :meth:`HermiteTable.kernel_arrays`), and where the cell hands the point to the
+    exact function instead; ``even``: of f(|x|), f' odd."""
+    kind = table[1]
+    out = np.empty((3 if kind == _ALL else 1, x.size))
+    exact = np.zeros(x.size, dtype=np.bool_)
+    for i in range(x.size):
+        u, sign = (abs(x[i]), np.sign(x[i])) if even else (x[i], 1.0)
+        f, df, ddf, flagged = _polynomial(u, table)
+        exact[i] = flagged
+        if kind == _ALL:
+            out[0, i], out[1, i], out[2, i] = f, sign * df, ddf
+        else:
+            out[0, i] = f if kind == _VALUE else sign * df
+    return out, exact
+
 
 def _one_sided(exact: ExactFunction, x: np.ndarray, inside: np.ndarray):
     """(f, f', f'') at x from the exact values ``inside`` [m] away (second-order Taylor step back)."""

@@ -1,0 +1,389 @@
+"""DIFF's search for the minima of D, compiled (numba): the grid, the brackets and their refinement
+of eq (47), configuration by configuration (diff.py's module docstring has the reduction).
+
+One configuration at a time, in compiled loops: the right-hand side of a vehicle asks for eight
+configurations per evaluation, where vectorized numpy spends its time in the overhead of a few
+hundred calls on arrays of a few dozen elements (1.4 ms per evaluation; this: tens of us). Large
+batches run the same code on threads (diff.py).
+
+For each configuration:
+
+1. the grid columns whose rail point Y (eq 35) can lie on the rail (:func:`_window`);
+2. F of eq (47) at the grid nodes on the traced root x(y) of eq (46), with b' alone;
+3. brackets: every sign change of F between nodes, every node where F = 0, and the roots beside
+   the profiles' joins that one grid cell can hide (:func:`_join_brackets`);
+4. each bracket refined by Newton's method kept inside it (:func:`_refine`), from the inverse
+   cubic interpolation of the four grid values around it (:func:`_inverse_cubic`);
+5. checks (1)-(5) of diff.py and the multiplicity: a valid traced root where |F| <= tolerance,
+   the Hessian of D positive definite (eq 38), two roots closer than _SAME_POINT counted once.
+
+The profile tables are read by their polynomials (profiles/table.py's table_point). Where that
+meets a cell the table hands to the exact function, the configuration is searched again with
+table_point_exact (a call into Python per such point): every helper takes ``exact`` as its first
+argument.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..profiles.table import table_point, table_point_exact
+
+#: Illinois/Newton steps at most (superlinear; 0.25 mm brackets shrink below 1e-12 m)
+REFINE_STEPS = 30
+#: |F| at an accepted root (F is a slope, dimensionless)
+ROOT_TOLERANCE = 1e-9
+#: [m] Newton step below which a root with |F| within tolerance is final
+STEP_TOLERANCE = 1e-11
+#: [m] two roots closer than this are one (multiplicity)
+SAME_POINT = 1e-7
+#: what a root's row holds (:func:`minima`'s second result)
+FIELDS = ("x", "y", "r", "dr", "ddr", "Q", "Y", "b", "db", "ddb", "F")
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _profile(exact, table, y):
+    """(f, f', f'', flagged) of a left-side table mirrored about 0 (f(-y) = f(y), pair.py's
+    _mirrored) at y, by table_point, or with ``exact`` by table_point_exact."""
+    f, df, ddf, flagged = table_point_exact(abs(y), table) if exact else table_point(abs(y), table)
+    return f, np.sign(y) * df, ddf, flagged
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _traced_root(rot, r, dr):
+    """The root x of eq (46) with the sign of A1 and Q = sqrt(r^2 - x^2), and checks (1)-(3)
+    (diff.py's traced_root, for one point); also (r r', D1, den, sqrt P) for the derivatives."""
+    r21, r22, r23, r32, r33, A1, C1 = rot[3], rot[4], rot[5], rot[7], rot[8], rot[9], rot[10]
+    rdr = r * dr
+    D1 = r21 * r33 * rdr
+    den = C1 * C1 + A1 * A1
+    P = den * r * r - D1 * D1
+    sqrt_P = np.sqrt(max(P, 0.0))
+    x = (A1 * sqrt_P - C1 * D1) / den
+    Q = np.sqrt(max(r * r - x * x, 0.0))
+    residual = A1 * Q - (C1 * x + D1)                            # eq (44) unsquared
+    valid = (P >= 0.0 or A1 == 0.0) and abs(x) < r
+    valid = valid and abs(residual) <= 1e-12 + 1e-9 * (abs(A1) * Q + abs(D1))
+    return x, Q, valid, rdr, D1, den, sqrt_P
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _slope_only(exact, rot, gy, y, r, dr, rail_slope):
+    """(F of eq (47), flagged) at y on the traced root (F NaN where not valid), with b' alone
+    (``rail_slope``: the rail table's arrays for its slope)."""
+    x, Q, valid, rdr, _, _, _ = _traced_root(rot, r, dr)
+    if not valid or not Q > 0.0:
+        return np.nan, False
+    g = rdr / Q
+    Y = gy + rot[3] * x + rot[4] * y - rot[5] * Q                  # eq (35)
+    _, db, _, flagged = _profile(exact, rail_slope, Y)
+    return (rot[7] - rot[8] * g) - db * (rot[4] - rot[5] * g), flagged   # eq (47)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _evaluate(exact, rot, gy, y, wheel, r0, rail, out):
+    """Everything at y on the traced root into ``out`` (FIELDS order); returns (dF/dy, flagged)."""
+    f, dr, ddr, wheel_flagged = _profile(exact, wheel, y)
+    r = r0 + f
+    x, Q, valid, rdr, D1, den, sqrt_P = _traced_root(rot, r, dr)
+    r21, r22, r23, r32, r33, A1, C1 = rot[3], rot[4], rot[5], rot[7], rot[8], rot[9], rot[10]
+    Qs = Q if Q > 0.0 else np.nan
+    g = rdr / Qs
+    Y = gy + r21 * x + r22 * y - r23 * Q                          # eq (35)
+    b, db, ddb, rail_flagged = _profile(exact, rail, Y)
+    V = r22 - r23 * g
+    F = (r32 - r33 * g) - db * V if valid else np.nan              # eq (47)
+    # d/dy of eq (47) along x(y), for Newton's method
+    curve = dr * dr + r * ddr                                      # (r r')'
+    dD1 = r21 * r33 * curve
+    dP = 2.0 * (den * rdr - D1 * dD1)
+    if A1 == 0.0:
+        dx = -C1 * dD1 / den
+    else:
+        dx = (A1 * dP / (2.0 * (sqrt_P if sqrt_P > 0.0 else np.nan)) - C1 * dD1) / den
+    dQ = (rdr - x * dx) / Qs
+    dg = (curve - g * dQ) / Qs
+    dY = r21 * dx + r22 - r23 * dQ
+    out[0], out[1], out[2], out[3], out[4], out[5] = x, y, r, dr, ddr, Q
+    out[6], out[7], out[8], out[9], out[10] = Y, b, db, ddb, F
+    return -dg * (r33 - r23 * db) - ddb * dY * V, wheel_flagged or rail_flagged
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _refine(exact, rot, gy, a, b, fa, start, wheel, r0, rail, out):
+    """The root of F in [a, b] (F(a) = fa, F(a) F(b) <= 0) by Newton's method kept inside the
+    bracket: a step that leaves it or does not halve the previous one is a bisection (Numerical
+    Recipes' rtsafe); the first point is ``start`` where it lies inside. Stops where
+    |F| <= ROOT_TOLERANCE / 10 and the next Newton step would be below STEP_TOLERANCE, or the
+    bracket is narrower than 1e-13 m. ``out`` receives the last point's quantities; returns
+    whether a table flagged any of them."""
+    c = start if (np.isfinite(start) and (start - a) * (start - b) < 0.0) else 0.5 * (a + b)
+    previous = abs(b - a)
+    tolerance = 0.1 * ROOT_TOLERANCE
+    dF, flagged = _evaluate(exact, rot, gy, c, wheel, r0, rail, out)
+    for _ in range(REFINE_STEPS):
+        f = out[10] if np.isfinite(out[10]) else 0.0
+        if np.sign(f) == np.sign(fa):
+            a, fa = c, f
+        else:
+            b = c
+        step = f / dF
+        if not ((abs(f) > tolerance or not abs(step) <= STEP_TOLERANCE) and abs(b - a) > 1e-13):
+            break
+        newton = c - step
+        inside = np.isfinite(newton) and (newton - a) * (newton - b) < 0.0 and abs(step) < 0.5 * previous
+        nxt = newton if inside else 0.5 * (a + b)
+        previous = abs(nxt - c)
+        c = nxt
+        dF, again = _evaluate(exact, rot, gy, c, wheel, r0, rail, out)
+        flagged = flagged or again
+    return flagged
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _inverse_cubic(F, y, j, j0, j1):
+    """First estimate of the root in [y_j, y_j+1]: y as the cubic through the four grid values
+    around the bracket (nodes clipped to the window [j0, j1)), taken as a function of F, at F = 0
+    (inverse interpolation, error of order h^4); where they are not finite and monotone, or the
+    bracket touches the window's ends: the secant."""
+    secant = y[j] - F[j] * (y[j + 1] - y[j]) / (F[j + 1] - F[j])
+    if j - 1 < j0 or j + 2 >= j1:
+        return secant
+    f = F[j - 1:j + 3]
+    rising = falling = True
+    for m in range(3):
+        if not (np.isfinite(f[m]) and np.isfinite(f[m + 1])):
+            return secant
+        rising = rising and f[m + 1] > f[m]
+        falling = falling and f[m + 1] < f[m]
+    if not (rising or falling):
+        return secant
+    estimate = 0.0
+    for i in range(4):
+        weight = 1.0                                               # prod_{m != i} f_m / (f_m - f_i)
+        for m in range(4):
+            if m != i:
+                weight *= f[m] / (f[m] - f[i])
+        estimate += weight * y[j - 1 + i]
+    return estimate
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _window(rot, gy, side, grid, bounds, rail_domain, grid_step):
+    """The grid columns [j0, j1) whose rail point Y (eq 35) can lie on the side's rail: with
+    |r r'| <= m r, |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den (diff.py's window)
+    and |Y - (Gy + r22 y)| <= |r21| X + |r23| r_max."""
+    r_min, r_max, slope_max = bounds
+    r21, r22, r23, r33, A1, C1 = rot[3], rot[4], rot[5], rot[8], rot[9], rot[10]
+    den = C1 * C1 + A1 * A1
+    D1_max = abs(r21 * r33) * slope_max * r_max
+    X = (abs(A1) * np.sqrt(den) * r_max + abs(C1) * D1_max) / den
+    reach = abs(r21) * X + abs(r23) * r_max + grid_step
+    if r22 <= 0.0:
+        return 0, grid.size
+    shift = side * gy
+    first = (rail_domain[0] - shift - reach) / r22
+    last = (rail_domain[1] - shift + reach) / r22
+    j0 = max(int(np.searchsorted(grid, first)) - 2, 0)
+    j1 = min(int(np.searchsorted(grid, last)) + 2, grid.size)
+    return j0, max(j1, j0)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _join_brackets(exact, rot, gy, side, F, j0, j1, grid, centres, offsets, wheel, r0, rail_slope):
+    """Brackets (a, b, F(a), start) (m, 4) of roots next to the profiles' joins that the grid can
+    miss (diff.py's _join_brackets, for one configuration): where r'' or b'' jumps, F bends
+    sharply, and a minimum of D beside the join and the maximum on its other side can fall into
+    one grid cell. Such a hidden pair leaves a turning point in the grid values of F; where one
+    lies within two cells of a join ``centres`` (the side's wheel coordinates), F is sampled at
+    ``offsets`` around it, and windows with two sign changes or more give brackets. (Measured on
+    20,000 pressed-in configurations at the 0.25 mm grid: 33 minima of 50-60 um penetration
+    missed, at the wheel's flank/root join and the rail's R300/R80 join, without this; none with.)
+    Also returns whether a table flagged any sample."""
+    found = np.empty((0, 4))
+    flagged = False
+    n = j1 - j0
+    turning = np.zeros(n, dtype=np.bool_)
+    any_turning = False
+    for i in range(1, n - 1):
+        f0, f1, f2 = F[j0 + i - 1], F[j0 + i], F[j0 + i + 1]
+        turning[i] = ((f1 - f0) * (f2 - f1) < 0.0 and f0 * f1 > 0.0 and f1 * f2 > 0.0
+                      and abs(f1) < abs(f1 - f0) + abs(f2 - f1))   # F could reach 0 nearby
+        any_turning = any_turning or turning[i]
+    if not any_turning:
+        return found, flagged
+    samples = np.empty(offsets.size)
+    for centre in centres:
+        node = min(int(np.searchsorted(grid[j0:j1], side * centre)), n - 1)
+        near = False
+        for offset in range(-2, 3):
+            near = near or turning[min(max(node + offset, 0), n - 1)]
+        if not near:
+            continue
+        for m in range(offsets.size):
+            c = centre + offsets[m]
+            f, dr, _, wheel_flagged = _profile(exact, wheel, c)
+            samples[m], rail_flagged = _slope_only(exact, rot, gy, c, r0 + f, dr, rail_slope)
+            flagged = flagged or wheel_flagged or rail_flagged
+        changes = 0
+        for m in range(offsets.size - 1):
+            if np.sign(samples[m]) * np.sign(samples[m + 1]) < 0.0:
+                changes += 1
+        if changes < 2:                                            # a single one the grid brackets too
+            continue
+        for m in range(offsets.size - 1):
+            if np.sign(samples[m]) * np.sign(samples[m + 1]) < 0.0:
+                a, b = centre + offsets[m], centre + offsets[m + 1]
+                fa, fb = samples[m], samples[m + 1]
+                row = np.array([[a, b, fa, a - fa * (b - a) / (fb - fa)]])
+                found = np.concatenate((found, row))
+    return found, flagged
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def minima(R, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, wheel_joins, rail_joins,
+           offsets, wheel, r0, rail, rail_slope):
+    """The valid minima of D of configurations with rotations R (k, 3, 3) and shifts Gy (k,) [m]
+    on the wheel ``side`` (+1 left, -1 right): their configuration indices (n,) and their rows of
+    FIELDS (n, 11) in SI units, ordered by configuration and y_w.
+
+    The grid (the left wheel's, increasing) carries r and r' there; ``bounds`` (r_min, r_max,
+    max |r'|) between its ends; the joins: ``wheel_joins`` the wheel's (left side's y_w) and
+    ``rail_joins`` the rail's (left side's y_r); ``offsets`` the join windows' samples [m];
+    ``wheel``, ``rail`` the tables' kernel arrays, ``rail_slope`` the rail's for b' alone; r0 the
+    nominal radius."""
+    k = R.shape[0]
+    index = np.empty(16 * k + 16, dtype=np.int64)
+    rows = np.empty((index.size, len(FIELDS)))
+    count = 0
+    F = np.empty(grid.size)
+    rot = np.empty(11)
+    for c in range(k):
+        for i in range(3):
+            for m in range(3):
+                rot[3 * i + m] = R[c, i, m]
+        rot[9] = rot[3] * rot[7]                                   # A1 = r21 r32
+        rot[10] = rot[4] * rot[8] - rot[5] * rot[7]                # C1 = r22 r33 - r23 r32
+        found, flagged = _configuration(False, rot, gy[c], side, grid, r_grid, dr_grid, bounds, rail_domain,
+                                        grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+        if flagged:
+            found, _ = _configuration(True, rot, gy[c], side, grid, r_grid, dr_grid, bounds, rail_domain,
+                                      grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+        while count + found.shape[0] > index.size:
+            index, rows = _grow(index, rows)
+        index[count:count + found.shape[0]] = c
+        rows[count:count + found.shape[0]] = found
+        count += found.shape[0]
+    return index[:count], rows[:count]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, wheel_joins,
+                   rail_joins, offsets, wheel, r0, rail, rail_slope, F):
+    """Steps 1-5 of the module docstring for one configuration (rotation entries ``rot``, shift
+    gy), the tables read with their ``exact`` fallback or without: its minima's rows of FIELDS
+    (m, 11) by y_w, and whether a table flagged a point (``F`` is room for the grid values)."""
+    y = side * grid
+    j0, j1 = _window(rot, gy, side, grid, bounds, rail_domain, grid_step)
+    flagged = False
+    for j in range(j0, j1):
+        F[j], again = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)
+        flagged = flagged or again
+    brackets = []
+    for j in range(j0, j1 - 1):
+        if np.sign(F[j]) * np.sign(F[j + 1]) < 0.0:
+            brackets.append((y[j], y[j + 1], F[j], _inverse_cubic(F, y, j, j0, j1)))
+    for j in range(j0, j1):
+        if F[j] == 0.0:                                            # a root on a grid node
+            brackets.append((y[j], y[j], F[j], y[j]))
+    if j1 - j0 > 2:
+        # the wheel's joins, and the wheel coordinates below the rail's (eq 35 with x_w = 0, Q = r0)
+        centres = np.concatenate((side * wheel_joins, (side * rail_joins - gy + rot[5] * r0) / rot[4]))
+        extra, again = _join_brackets(exact, rot, gy, side, F, j0, j1, grid, centres, offsets, wheel, r0, rail_slope)
+        flagged = flagged or again
+        for m in range(extra.shape[0]):
+            brackets.append((extra[m, 0], extra[m, 1], extra[m, 2], extra[m, 3]))
+    found = np.empty((len(brackets), len(FIELDS)))
+    out = np.empty(len(FIELDS))
+    count = 0
+    for a, b, fa, start in brackets:
+        flagged = _refine(exact, rot, gy, a, b, fa, start, wheel, r0, rail, out) or flagged
+        if not abs(out[10]) <= ROOT_TOLERANCE:                     # checks (1)-(4): F is NaN where not valid
+            continue
+        if not _positive_hessian(rot, out[0], out[2], out[3], out[4], out[5], out[8], out[9]):   # (5), eq (38)
+            continue
+        found[count] = out
+        count += 1
+    return _unique(found[:count]), flagged
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _positive_hessian(rot, x, r, dr, ddr, Q, db, ddb):
+    """Whether the Hessian of D (eq 37) is positive definite at the wheel point (x, y): eq (38)."""
+    r21, r22, r23, r33 = rot[3], rot[4], rot[5], rot[8]
+    zx, zy = x / Q, -r * dr / Q
+    zxx = r * r / Q**3
+    zxy = -x * r * dr / Q**3
+    zyy = -(dr * dr + r * ddr) / Q + (r * dr) ** 2 / Q**3
+    r2x, r2y = r21 + r23 * zx, r22 + r23 * zy
+    D_xx = r33 * zxx - ddb * r2x * r2x - db * r23 * zxx
+    D_xy = r33 * zxy - ddb * r2x * r2y - db * r23 * zxy
+    D_yy = r33 * zyy - ddb * r2y * r2y - db * r23 * zyy
+    return D_xx > 0.0 and D_xx * D_yy - D_xy * D_xy > 0.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _unique(found):
+    """One configuration's roots sorted by y_w, a root closer than SAME_POINT in x_w and y_w to the
+    one before it counted once (multiplicity)."""
+    order = np.argsort(found[:, 1], kind="mergesort")
+    keep = np.ones(order.size, dtype=np.bool_)
+    for n in range(1, order.size):
+        i, before = order[n], order[n - 1]
+        keep[n] = not (abs(found[i, 1] - found[before, 1]) < SAME_POINT and abs(found[i, 0] - found[before, 0]) < SAME_POINT)
+    return found[order[keep]]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _grow(index, rows):
+    """The output arrays with twice the room."""
+    n = index.size
+    new_index, new_rows = np.empty(2 * n, dtype=np.int64), np.empty((2 * n, rows.shape[1]))
+    new_index[:n], new_rows[:n] = index, rows
+    return new_index, new_rows
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def interpenetration(R, gy, gz, y, wheel, r0, rail_surface):
+    """h(y) = -D [m] (eq 39 with Gz) at wheel coordinates y_w (k, m) [m] of k configurations
+    (rotations R (k, 3, 3), shifts Gy and Gz (k,) [m]), on the x_w of least D there (the traced
+    root of eq 46, dD/dx = 0), and that x_w (k, m); h is -inf where that x_w does not exist.
+    ``rail_surface``: the rail table's arrays for b alone (contact/patches.py samples h)."""
+    k, m = y.shape
+    h, x = np.empty((k, m)), np.empty((k, m))
+    rot = np.empty(11)
+    for c in range(k):
+        for i in range(3):
+            for j in range(3):
+                rot[3 * i + j] = R[c, i, j]
+        rot[9] = rot[3] * rot[7]
+        rot[10] = rot[4] * rot[8] - rot[5] * rot[7]
+        if not _interpenetration_row(False, rot, gy[c], gz[c], y[c], wheel, r0, rail_surface, h[c], x[c]):
+            _interpenetration_row(True, rot, gy[c], gz[c], y[c], wheel, r0, rail_surface, h[c], x[c])
+    return h, x
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _interpenetration_row(exact, rot, gy, gz, y, wheel, r0, rail_surface, h, x):
+    """One configuration's row of :func:`interpenetration` into h and x; False where a table
+    flagged a point (the caller repeats the row with ``exact``)."""
+    clean = True
+    for j in range(y.size):
+        f, dr, _, wheel_flagged = _profile(exact, wheel, y[j])
+        x[j], Q, valid, _, _, _, _ = _traced_root(rot, r0 + f, dr)
+        b, _, _, rail_flagged = _profile(exact, rail_surface, gy + rot[3] * x[j] + rot[4] * y[j] - rot[5] * Q)  # eq (35)
+        gap = rot[7] * y[j] - rot[8] * Q - b + gz                                                               # D, eq (39)
+        h[j] = -gap if valid and np.isfinite(gap) else -np.inf
+        clean = clean and not (wheel_flagged or rail_flagged)
+    return clean
