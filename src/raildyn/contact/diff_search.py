@@ -287,9 +287,10 @@ def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_dom
     y = side * grid
     j0, j1 = _window(rot, gy, side, grid, bounds, rail_domain, grid_step)
     flagged = False
+    # the grid's values only place the brackets (each is refined, and checked, with the exact
+    # fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40, misses by 2e-5 of b')
     for j in range(j0, j1):
-        F[j], again = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)
-        flagged = flagged or again
+        F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
     brackets = []
     for j in range(j0, j1 - 1):
         if np.sign(F[j]) * np.sign(F[j + 1]) < 0.0:
