@@ -62,10 +62,13 @@ def main() -> None:
             dynamics = best_time(lambda: [backend.find(gy8, yaw8, roll8, gz8) for _ in range(repeat)], 5, clock) / repeat
             figures.append(f"{batched * 1e6:8.1f} {single * 1e6:8.0f} {dynamics * 1e6:8.0f}")
         print(f"{name:>8} {n:>6} " + "   ".join(figures))
-    diff_points = get_backend("DIFF")(pair).find(gy8, yaw8, roll8, gz8)
     config8 = make_configuration(gy8, yaw8, roll8, gz8, "left")
-    patches = best_time(lambda: [region_contacts(pair, config8, diff_points) for _ in range(10)], 5, time.perf_counter) / 10
-    print(f"contact patches (contact/patches.py) of the dynamics call's DIFF points: {patches * 1e6:.0f} us")
+    diff = get_backend("DIFF")(pair)
+    seeds = diff.region_seeds(config8)
+    patches = best_time(lambda: [region_contacts(pair, config8, *seeds) for _ in range(10)], 5, time.perf_counter) / 10
+    both = best_time(lambda: [region_contacts(pair, config8, *diff.region_seeds(config8)) for _ in range(10)], 5, time.perf_counter) / 10
+    print(f"contact patches (contact/patches.py) of the dynamics call's DIFF seeds: {patches * 1e6:.0f} us; "
+          f"DIFF's seeds and the patches, as in the dynamics: {both * 1e6:.0f} us")
     alpha, beta, g = table_1_axes()
     A, B, G = (x.ravel() for x in np.meshgrid(alpha, beta, g, indexing="ij"))
     if not args.full:

@@ -353,10 +353,13 @@ class VehicleModel:
         yaw, roll = q[ws, 5], q[ws, 3]
         # right wheels by the symmetry of section 3.1.1: the left-wheel search of the mirrored wheelset
         config = make_configuration(np.r_[gy, -gy], np.r_[yaw, yaw], np.r_[roll, -roll], np.r_[gz, gz], "left")
-        points = self.backend.find_configurations(config)
-        self.points_found += points.size
         if wr.patches == "region":
-            points = region_contacts(wr.pair, config, points)
+            seeds = self.backend.region_seeds(config)
+            self.points_found += seeds[0].size
+            points = region_contacts(wr.pair, config, *seeds)
+        else:
+            points = self.backend.find_configurations(config)
+            self.points_found += points.size
         self.contacts_used += points.size
         mirror = np.where(points.config >= w, -1.0, 1.0)
         wheelset = points.config % w

@@ -191,6 +191,13 @@ class ContactBackend:
         self.configurations += config.size
         return self._find_impl(config)
 
+    def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """Where the wheels lie inside their rails, for the contact patches (contact/patches.py):
+        the configuration indices and wheel coordinates y_w [m] of the overlapping points found
+        (configurations with a vertical position)."""
+        points = self.find_configurations(config)
+        return points.config, points.wheel[:, 1]
+
     def _find_impl(self, config: Configuration) -> ContactPoints:
         raise NotImplementedError
 

@@ -97,6 +97,11 @@ class _Trace:
         return new
 
 
+def _gap(rot: _Rotation, t: _Trace) -> np.ndarray:
+    """D with Gz = 0 (eq 39) at the points of ``t``: the vertical gap p_v of eq (52)."""
+    return rot.r32 * t.y - rot.r33 * t.Q - t.b
+
+
 def difference_derivatives(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, ...]:
     """First and second derivatives (D_x, D_y, D_xx, D_xy, D_yy) of D (eqs 36-37) at the points
     of ``t`` (evaluated with r'')."""
@@ -173,6 +178,26 @@ class Diff(ScalarEquationBackend):
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
         R = config.rotation()
+        index, rot, t = self._all_minima(config, R)
+        if index.size == 0:
+            return points_from_minima(self.pair, config, index, np.zeros(0), np.zeros(0), R)
+        # the contact quantities from the last evaluation of the refinement: no table is read again
+        wheel = columns(t.x, t.y, -t.Q)                                    # eq (9)
+        rail_xy = columns(rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y)  # eq (35)
+        return points_from_gaps(self.pair, config, index, wheel, rail_xy, _gap(rot, t), t.db,
+                                (t.r, t.dr, t.b, t.db))
+
+    def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """The overlapping minima's configurations and y_w [m] (eq 54), without assembling their
+        contact points (the patches do that for the regions' own humps)."""
+        self.calls += 1
+        self.configurations += config.size
+        index, rot, t = self._all_minima(config, config.rotation())
+        overlapping = _gap(rot, t) + config.vertical_position[index] <= 0.0
+        return index[overlapping], t.y[overlapping]
+
+    def _all_minima(self, config: Configuration, R: np.ndarray):
+        """:meth:`minima` of all configurations, in blocks shared by threads for a large batch."""
         blocks = chunks(config.size, _CHUNK)
         if len(blocks) > 1 and _THREADS > 1:
             # the compiled search releases the GIL: blocks of configurations run on every core
@@ -183,21 +208,10 @@ class Diff(ScalarEquationBackend):
         else:
             parts = [self.minima(config, R, chunk) for chunk in blocks]
         if len(parts) == 1:
-            index, rot, t = parts[0]
-        elif parts:
-            index = np.concatenate([p[0] for p in parts])
-            rot = _Rotation(R[index])
-            t = _Trace.concatenate([p[2] for p in parts])
-        else:
-            index, t = np.zeros(0, int), None
-        if t is None or index.size == 0:
-            return points_from_minima(self.pair, config, index, np.zeros(0), np.zeros(0), R)
-        # the contact quantities from the last evaluation of the refinement: no table is read again
-        wheel = columns(t.x, t.y, -t.Q)                                    # eq (9)
-        rail_xy = columns(rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y)  # eq (35)
-        gap = rot.r32 * t.y - rot.r33 * t.Q - t.b                          # D with Gz = 0, eq (39)
-        return points_from_gaps(self.pair, config, index, wheel, rail_xy, gap, t.db,
-                                (t.r, t.dr, t.b, t.db))
+            return parts[0]
+        index = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, int)
+        t = _Trace.concatenate([p[2] for p in parts]) if parts else self.minima(config, R, slice(0, 0))[2]
+        return index, _Rotation(R[index]), t
 
     def minima(self, config: Configuration, R: np.ndarray, chunk: slice = slice(None)):
         """The valid minima of D of the configurations in ``chunk`` (diff_search.py): their

@@ -63,31 +63,34 @@ STEP, REACH = 0.5e-3, 12.0e-3
 REFINE = 20
 
 
-def region_contacts(pair, config: Configuration, points: ContactPoints) -> ContactPoints:
-    """The Hertz contacts of the regions of interpenetration that ``points`` lie in (module
-    docstring, steps 1-4). ``config`` must have a vertical position (Gz) and be the one the points
-    were found for. Returns the contacts, ordered by configuration and |y_r| like every backend's."""
-    if points.size == 0 or config.vertical_position is None:
-        return points
+def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
+    """The Hertz contacts of the regions of interpenetration that the points of configurations
+    ``index`` at wheel coordinates ``y_w`` [m] lie in (module docstring, steps 1-4; the points a
+    backend's :meth:`~raildyn.contact.base.ContactBackend.region_seeds` gives). ``config`` must
+    have a vertical position (Gz) and be the one the points were found for. Returns the
+    contacts, ordered by configuration and |y_r| like every backend's."""
+    index, y_w = np.asarray(index, dtype=int), np.asarray(y_w, dtype=float)
+    if index.size == 0:
+        return points_from_minima(pair, config, index, np.zeros(0), np.zeros(0))
     R = config.rotation()
     offsets = np.arange(-REACH, REACH + 0.5 * STEP, STEP)
     centre, m = offsets.size // 2, offsets.size
     lo, hi = np.sort(config.side * np.array(pair.wheel_domain))  # the side's wheel
     # on one lattice for every point: the points of one region, whichever method found them, see
     # the same samples
-    y = np.clip(np.round(points.wheel[:, 1, None] / STEP) * STEP + offsets, lo, hi)  # (k, m)
-    h, _ = _interpenetration(pair, config, R, points.config, y)
+    y = np.clip(np.round(y_w[:, None] / STEP) * STEP + offsets, lo, hi)  # (k, m)
+    h, _ = _interpenetration(pair, config, R, index, y)
     # step 1: the run of samples inside the rail around each point's own sample
     outside = h <= 0.0
     outside[:, centre] = False
     samples = np.arange(m)
     first = np.where(outside[:, :centre], samples[:centre], -1).max(axis=1) + 1
     end = np.where(outside[:, centre + 1:], samples[centre + 1:], m).min(axis=1)
-    start_y, end_y = y[np.arange(points.size), first], y[np.arange(points.size), end - 1]
+    start_y, end_y = y[np.arange(index.size), first], y[np.arange(index.size), end - 1]
     whole = (first > 0) & (end < m)  # the run ends inside the samples on both sides
-    inside_previous = np.r_[False, (points.config[1:] == points.config[:-1]) & whole[:-1]
-                            & (points.wheel[1:, 1] >= np.minimum(start_y, end_y)[:-1])
-                            & (points.wheel[1:, 1] <= np.maximum(start_y, end_y)[:-1])]
+    inside_previous = np.r_[False, (index[1:] == index[:-1]) & whole[:-1]
+                            & (y_w[1:] >= np.minimum(start_y, end_y)[:-1])
+                            & (y_w[1:] <= np.maximum(start_y, end_y)[:-1])]
     run = np.where((samples >= first[:, None]) & (samples < end[:, None]) & ~inside_previous[:, None], h, -np.inf)
     # step 2: the humps, the run's samples higher than both neighbours (outside the run is lower)
     # (a run cut by the window's end rises there: no hump, unless the wheel ends there too)
@@ -97,9 +100,9 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> Conta
     seed, sample = np.nonzero(hump)
     # step 4: the largest of REFINE + 1 samples spanning the cells on either side of each hump,
     # moved to the vertex of the parabola through it and its neighbours
-    index = points.config[seed]
+    hump_index = index[seed]
     near = y[seed, sample, None] + np.linspace(-1.0, 1.0, REFINE + 1) * STEP
-    h_near, x_near = _interpenetration(pair, config, R, index, near)
+    h_near, x_near = _interpenetration(pair, config, R, hump_index, near)
     y_best = _peak(near, h_near, 2.0 * STEP / REFINE)
     # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
     rows = np.arange(seed.size)
@@ -107,16 +110,16 @@ def region_contacts(pair, config: Configuration, points: ContactPoints) -> Conta
     weight = (y_best - near[rows, cell]) / (near[rows, cell + 1] - near[rows, cell])
     x_best = (1.0 - weight) * x_near[rows, cell] + weight * x_near[rows, cell + 1]
     # a hump found from two points of its region is one (distinct humps are a saddle apart)
-    order = np.lexsort((y_best, index))
-    again = np.r_[False, (index[order][1:] == index[order][:-1]) & (np.diff(y_best[order]) < STEP)]
+    order = np.lexsort((y_best, hump_index))
+    again = np.r_[False, (hump_index[order][1:] == hump_index[order][:-1]) & (np.diff(y_best[order]) < STEP)]
     keep = order[~again]                                   # by configuration and y_w
-    contacts = points_from_minima(pair, config, index[keep], x_best[keep], y_best[keep], R)
+    contacts = points_from_minima(pair, config, hump_index[keep], x_best[keep], y_best[keep], R)
     # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
     # cos(theta) (the contacts are ordered by |y_r|: matched to the humps by configuration and y_w)
     by_contact = np.lexsort((contacts.wheel[:, 1], contacts.config))
     cos = np.cos(contacts.contact_angle[by_contact])
     depth = contacts.penetration[by_contact] / cos       # h at the hump
-    contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, index[keep], y_best[keep], depth)
+    contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, hump_index[keep], y_best[keep], depth)
     return contacts.select(contacts.penetration > 0.0)
 
 

@@ -14,9 +14,9 @@ MM = 1e-3
 PAIR = WheelRailPair(laying_angle=1 / 40)
 
 
-def pressed(backend, gy, yaw, roll, depth):
+def pressed(backend, gy, yaw, roll, depth, side="left"):
     """Gz pressing each configuration ``depth`` [m] below the height where it just touches."""
-    touch = backend.find(gy, yaw, roll, None)
+    touch = backend.find(gy, yaw, roll, None, side)
     first = touch.penetration == 0.0
     k = touch.config[first]
     R = rotation_matrix(yaw[k], roll[k])
@@ -86,7 +86,7 @@ def test_each_hump_of_interpenetration_is_one_contact_at_its_depth():
     diff = get_backend("DIFF")(PAIR)
     gz = pressed(diff, gy, yaw, roll, rng.uniform(20e-6, 120e-6, n))
     config = make_configuration(gy, yaw, roll, gz, "left")
-    contacts = region_contacts(PAIR, config, diff.find(gy, yaw, roll, gz))
+    contacts = region_contacts(PAIR, config, *diff.region_seeds(config))
     count = contacts.counts()
     chosen = np.r_[np.flatnonzero(count == 1)[:3], np.flatnonzero(count == 1)[-3:], np.flatnonzero(count > 1)[:6]]
     assert chosen.size == 12
@@ -106,12 +106,36 @@ def test_single_tread_contacts_are_diffs_own():
     diff = get_backend("DIFF")(PAIR)
     gz = pressed(diff, gy, yaw, roll, rng.uniform(10e-6, 100e-6, n))
     points = diff.find(gy, yaw, roll, gz)
-    contacts = region_contacts(PAIR, make_configuration(gy, yaw, roll, gz, "left"), points)
+    contacts = region_contacts(PAIR, make_configuration(gy, yaw, roll, gz, "left"), points.config, points.wheel[:, 1])
     single = np.flatnonzero((points.counts() == 1) & (contacts.counts() == 1))
     assert single.size > n / 2
     before, after = np.isin(points.config, single), np.isin(contacts.config, single)
     np.testing.assert_allclose(contacts.penetration[after], points.penetration[before], rtol=1e-6)
     assert np.max(np.abs(contacts.rail[after] - points.rail[before])) < 1e-6
+
+
+def dist_seeds(points):
+    """Region seeds from contact points: their configurations and wheel coordinates y_w."""
+    return points.config, points.wheel[:, 1]
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_diffs_region_seeds_are_its_overlapping_points(side):
+    # DIFF's seeds skip assembling the contact points: they must be exactly the points find()
+    # returns for pressed configurations (eq 54: the minima with penetration >= 0)
+    rng = np.random.default_rng(5)
+    n = 2000
+    gy = rng.uniform(-9 * MM, 9 * MM, n)
+    yaw, roll = rng.uniform(-10e-3, 10e-3, n), rng.uniform(-3e-3, 3e-3, n)
+    diff = get_backend("DIFF")(PAIR)
+    gz = pressed(diff, gy, yaw, roll, rng.uniform(-50e-6, 150e-6, n), side)
+    config = make_configuration(gy, yaw, roll, gz, side)
+    points = diff.find_configurations(config)
+    index, y_w = diff.region_seeds(config)
+    order = np.lexsort((points.wheel[:, 1], points.config))
+    assert 0 < index.size < 3 * n
+    np.testing.assert_array_equal(index, points.config[order])
+    np.testing.assert_array_equal(y_w, points.wheel[order, 1])
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
@@ -133,8 +157,8 @@ def test_diff_and_dist_give_the_same_contacts(side):
     config = make_configuration(gy, yaw, roll, gz, side)
     by_diff, by_dist = diff.find(gy, yaw, roll, gz, side), dist.find(gy, yaw, roll, gz, side)
     assert np.any(by_diff.counts() != by_dist.counts())  # the points differ ...
-    a = region_contacts(PAIR, config, by_diff)
-    b = region_contacts(PAIR, config, by_dist)
+    a = region_contacts(PAIR, config, *dist_seeds(by_diff))
+    b = region_contacts(PAIR, config, *dist_seeds(by_dist))
     # ... their regions do not: one lattice of samples, whichever points seeded it
     np.testing.assert_array_equal(a.config, b.config)
     np.testing.assert_allclose(a.penetration, b.penetration, rtol=1e-8)
