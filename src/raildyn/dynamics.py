@@ -60,6 +60,7 @@ from .contact.patches import region_contacts
 from .contact.creep import creepages, get_creep_model
 from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_geometry, hertz_loaded, normal_force, relative_curvatures
 from .errors import ContactError, OptionError
+from .vehicle.elements import suspension_forces
 
 GRAVITY = 9.81  # [m/s^2]
 _E_Y = np.array([0.0, 1.0, 0.0])
@@ -117,7 +118,10 @@ class Assembly:
     stop_bodies: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
     stop_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     stop_axis: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
-    stop_force: list = field(default_factory=list)  # callables displacement [m] -> force [N] opposing it
+    # force tables (displacement [m], force [N]) padded to (m, L), their row counts (m,)
+    stop_xs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    stop_fs: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    stop_rows: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     spring_bodies: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), int))
     spring_axis: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
     spring_stiffness: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -146,6 +150,12 @@ class Assembly:
             return np.array([[e.x, e.y, e.height] for e in elements], dtype=float).reshape(-1, 3)
 
         bushings, stops, springs = of(Bushing), of(BumpStop), of(RotationalSpring)
+        rows = max([len(e.table) for e in stops], default=2)
+
+        def padded(column):
+            return np.array([[row[column] for row in e.table] + [e.table[-1][column]] * (rows - len(e.table))
+                             for e in stops], dtype=float).reshape(-1, rows)
+
         axes = {"x": 0, "y": 1, "z": 2, "roll": 0, "pitch": 1, "yaw": 2}
         return cls(
             names=[b.name for b in bodies], kinds=[b.kind for b in bodies],
@@ -157,7 +167,8 @@ class Assembly:
             bushing_damping=np.array([e.damping for e in bushings], dtype=float).reshape(-1, 3),
             bushing_preload=np.zeros((len(bushings), 3)),
             stop_bodies=between(stops), stop_points=points(stops),
-            stop_axis=np.array([axes[e.direction] for e in stops], dtype=int), stop_force=[e.force for e in stops],
+            stop_axis=np.array([axes[e.direction] for e in stops], dtype=int), stop_xs=padded(0), stop_fs=padded(1),
+            stop_rows=np.array([len(e.table) for e in stops], dtype=int),
             spring_bodies=between(springs), spring_axis=np.array([axes[e.about] for e in springs], dtype=int),
             spring_stiffness=np.array([e.stiffness for e in springs], dtype=float),
             spring_damping=np.array([e.damping for e in springs], dtype=float),
@@ -240,6 +251,8 @@ class VehicleModel:
         #: number of spin states: one per wheelset if the spin is a degree of freedom, else none
         self.spin_states = assembly.wheelsets.size if wheel_rail.wheelset_spin == "dynamic" else 0
         self.creep_enabled = True
+        #: the bodies' nominal centres of mass (x, 0, height) [m], where element arms start
+        self._centres = np.column_stack([assembly.x, np.zeros(n), assembly.height])
         self.evaluations = 0
         #: contact points the method found and Hertz contacts used, summed over all evaluations
         #: (they differ with region patches)
@@ -286,58 +299,16 @@ class VehicleModel:
         return dict(s=s, frame=frame, kappa=kappa, omega_frame=omega_frame, position=position, velocity=velocity, attitude=attitude,
                     omega=omega, omega_total=omega_total, axle=axle, spin_speed=spin_speed)
 
-    def _points(self, kin, bodies, points):
-        """World position and velocity of material points given in vehicle coordinates, per body."""
-        a = self.a
-        r = points - np.column_stack([a.x[bodies], np.zeros(bodies.size), a.height[bodies]])
-        arm = np.einsum("kij,kj->ki", kin["attitude"][bodies], r)
-        return kin["position"][bodies] + arm, kin["velocity"][bodies] + cross(kin["omega_total"][bodies], arm), arm
-
     # ------------------------------------------------------------------ suspension
     def suspension(self, kin):
-        """Forces and moments (world) on every body from bushings, bump stops and rotational springs."""
+        """Forces and moments (world) on every body from bushings, bump stops and rotational springs
+        (vehicle/elements.py)."""
         a = self.a
-        force, moment = np.zeros((a.size, 3)), np.zeros((a.size, 3))
-        for bodies, points, local_force in self._translational_elements(kin):
-            for side, sign in ((0, 1.0), (1, -1.0)):
-                _, _, arm = self._points(kin, bodies[:, side], points)
-                np.add.at(force, bodies[:, side], sign * local_force)
-                np.add.at(moment, bodies[:, side], sign * cross(arm, local_force))
-        if a.spring_bodies.size:
-            upper, lower = a.spring_bodies[:, 0], a.spring_bodies[:, 1]
-            axes = kin["attitude"][lower]
-            relative = np.einsum("kji,kjl->kil", axes, kin["attitude"][upper])  # R_lower^T R_upper
-            angle_vector = 0.5 * np.stack([relative[:, 2, 1] - relative[:, 1, 2], relative[:, 0, 2] - relative[:, 2, 0],
-                                           relative[:, 1, 0] - relative[:, 0, 1]], -1)
-            rate_vector = np.einsum("kji,kj->ki", axes, kin["omega"][upper] - kin["omega"][lower])
-            k = np.arange(upper.size)
-            torque = -(a.spring_stiffness * angle_vector[k, a.spring_axis] + a.spring_damping * rate_vector[k, a.spring_axis])
-            torque_world = axes[k, :, a.spring_axis] * torque[:, None]
-            np.add.at(moment, upper, torque_world)
-            np.add.at(moment, lower, -torque_world)
-        return force, moment
-
-    def _translational_elements(self, kin):
-        """(bodies (m, 2), points (m, 3), force on the upper body (m, 3) world) of each element family."""
-        a = self.a
-        families = []
-        if a.bushing_bodies.size:
-            delta, rate, axes = self._deflection(kin, a.bushing_bodies, a.bushing_points)
-            local = -(a.bushing_stiffness * delta + a.bushing_damping * rate) + a.bushing_preload
-            families.append((a.bushing_bodies, a.bushing_points, np.einsum("kij,kj->ki", axes, local)))
-        if a.stop_bodies.size:
-            delta, _, axes = self._deflection(kin, a.stop_bodies, a.stop_points)
-            k = np.arange(a.stop_axis.size)
-            magnitude = np.array([f(d) for f, d in zip(a.stop_force, delta[k, a.stop_axis])])
-            families.append((a.stop_bodies, a.stop_points, axes[k, :, a.stop_axis] * magnitude[:, None]))
-        return families
-
-    def _deflection(self, kin, bodies, points):
-        """Deflection and its rate of elements (upper point minus lower point) in the lower body's axes."""
-        upper, upper_velocity, _ = self._points(kin, bodies[:, 0], points)
-        lower, lower_velocity, _ = self._points(kin, bodies[:, 1], points)
-        axes = kin["attitude"][bodies[:, 1]]
-        return (np.einsum("kji,kj->ki", axes, upper - lower), np.einsum("kji,kj->ki", axes, upper_velocity - lower_velocity), axes)
+        return suspension_forces(self._centres, kin["attitude"], kin["position"], kin["velocity"], kin["omega"],
+                                 kin["omega_total"], a.bushing_bodies, a.bushing_points, a.bushing_stiffness,
+                                 a.bushing_damping, a.bushing_preload, a.stop_bodies, a.stop_points, a.stop_axis,
+                                 a.stop_xs, a.stop_fs, a.stop_rows, a.spring_bodies, a.spring_axis,
+                                 a.spring_stiffness, a.spring_damping)
 
     # ------------------------------------------------------------------ wheel-rail contact
     def contact(self, kin, q, axle_moment=None):

@@ -101,14 +101,17 @@ def test_free_wheelset_oscillates_with_klingels_wavelength():
 
 def test_rosenbrock_and_dormand_prince_agree_through_a_flange_impact():
     # the wagon's leading wheelset runs into the S-curve's first R = 190 m curve (no transition)
-    # and strikes its flange: ROS34PW2 (reused Jacobian) and RK45 (explicit), each at rtol 1e-4,
-    # give the same motion and wheel forces (independent integrations of the same equations)
+    # and strikes its flange: ROS34PW2 (reused Jacobian) at its default rtol 1e-4 gives the motion
+    # and wheel forces of RK45 (explicit) at rtol 1e-6 (independent integrations of the same
+    # equations). RK45 at 1e-4 is itself no reference here: changing its rtol by 1 % moves its Q by
+    # 1.4 % of the peak (RMS) through the impact
     from raildyn.scenario import compare_results
 
     vehicle = Vehicle.from_yaml("vehicles/manchester_wagon.yaml")
     runs = [simulate(Assembly.from_vehicle(vehicle), Track.from_yaml("tracks/s_curve_r190.yaml"),
                      WheelRailSettings(pair=PAIR, creep_model="shen-hedrick-elkins"), speed=40 / 3.6, duration=1.0,
-                     start=32.0, solver=SolverSettings(method=method)) for method in ("ROS34PW2", "RK45")]
+                     start=32.0, solver=SolverSettings(method=method, rtol=rtol))
+            for method, rtol in (("ROS34PW2", 1e-4), ("RK45", 1e-6))]
     for run in runs:
         assert run.success, run.message
     Y = runs[1]["wheelset_1.left.Y [N]"]

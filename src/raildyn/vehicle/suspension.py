@@ -11,7 +11,8 @@ bodies that coincide there in the nominal position, where it carries no force (t
 of the springs is the dynamics' business). A :class:`RotationalSpring` acts on the relative rotation
 of the two bodies and needs no point.
 
-Only :func:`bump_stop_force` is evaluated here, as it is a property of the table alone.
+Only :func:`bump_stop_force` is evaluated here, as it is a property of the table alone (its law
+is elements.stop_law, which the dynamics' compiled suspension term evaluates).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from typing import ClassVar, Sequence
 import numpy as np
 
 from ..errors import ScenarioError
+from .elements import stop_law_array
 
 #: directions of a bump stop (axes of the lower body)
 DIRECTIONS = ("x", "y", "z")
@@ -183,15 +185,9 @@ def bump_stop_force(displacement, table) -> np.ndarray:
         if problems:
             raise ScenarioError("bump-stop table: " + "; ".join(
                 (f"row {i}: " if i is not None else "") + m for i, m in problems))
-    xs = np.array([d for d, _ in rows])
-    fs = np.array([f for _, f in rows])
     d = np.asarray(displacement, dtype=float)
-    magnitude = np.abs(d)
-    slope = (fs[-1] - fs[-2]) / (xs[-1] - xs[-2])
-    inside = np.interp(magnitude, xs, fs)  # fs[0] = 0 below the free play
-    beyond = fs[-1] + slope * (magnitude - xs[-1])
-    f = np.where(magnitude > xs[-1], beyond, inside)
-    return (-np.sign(d) * f)[()]
+    xs, fs = (np.array([row[i] for row in rows]) for i in (0, 1))
+    return stop_law_array(d.ravel(), xs, fs).reshape(d.shape)[()]   # elements.stop_law
 
 
 @dataclass(frozen=True, kw_only=True)
