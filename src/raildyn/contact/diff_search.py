@@ -260,11 +260,7 @@ def minima(R, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, w
     F = np.empty(grid.size)
     rot = np.empty(11)
     for c in range(k):
-        for i in range(3):
-            for m in range(3):
-                rot[3 * i + m] = R[c, i, m]
-        rot[9] = rot[3] * rot[7]                                   # A1 = r21 r32
-        rot[10] = rot[4] * rot[8] - rot[5] * rot[7]                # C1 = r22 r33 - r23 r32
+        rotation_entries(R[c], rot)
         found, flagged = _configuration(False, rot, gy[c], side, grid, r_grid, dr_grid, bounds, rail_domain,
                                         grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
         if flagged:
@@ -365,20 +361,34 @@ def interpenetration(R, gy, gz, y, wheel, r0, rail_surface):
     h, x = np.empty((k, m)), np.empty((k, m))
     rot = np.empty(11)
     for c in range(k):
-        for i in range(3):
-            for j in range(3):
-                rot[3 * i + j] = R[c, i, j]
-        rot[9] = rot[3] * rot[7]
-        rot[10] = rot[4] * rot[8] - rot[5] * rot[7]
-        if not _interpenetration_row(False, rot, gy[c], gz[c], y[c], wheel, r0, rail_surface, h[c], x[c]):
-            _interpenetration_row(True, rot, gy[c], gz[c], y[c], wheel, r0, rail_surface, h[c], x[c])
+        rotation_entries(R[c], rot)
+        interpenetration_row(rot, gy[c], gz[c], y[c], wheel, r0, rail_surface, h[c], x[c])
     return h, x
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _interpenetration_row(exact, rot, gy, gz, y, wheel, r0, rail_surface, h, x):
-    """One configuration's row of :func:`interpenetration` into h and x; False where a table
-    flagged a point (the caller repeats the row with ``exact``)."""
+def rotation_entries(R, rot):
+    """[R2]'s entries r11..r33 (row by row) of one rotation (3, 3) into rot[:9], and A1 = r21 r32,
+    C1 = r22 r33 - r23 r32 (eqs 44-45) into rot[9], rot[10]: the helpers' ``rot``."""
+    for i in range(3):
+        for j in range(3):
+            rot[3 * i + j] = R[i, j]
+    rot[9] = rot[3] * rot[7]
+    rot[10] = rot[4] * rot[8] - rot[5] * rot[7]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def interpenetration_row(rot, gy, gz, y, wheel, r0, rail_surface, h, x):
+    """One configuration's row of :func:`interpenetration` (rotation entries ``rot``, see
+    :func:`rotation_entries`) at the wheel coordinates y (m,) into h and x (m,)."""
+    if not _row(False, rot, gy, gz, y, wheel, r0, rail_surface, h, x):
+        _row(True, rot, gy, gz, y, wheel, r0, rail_surface, h, x)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _row(exact, rot, gy, gz, y, wheel, r0, rail_surface, h, x):
+    """:func:`interpenetration_row` by the tables' polynomials, or with their ``exact`` fallback;
+    False where a table flagged a point (the caller then repeats the row with ``exact``)."""
     clean = True
     for j in range(y.size):
         f, dr, _, wheel_flagged = _profile(exact, wheel, y[j])

@@ -53,9 +53,10 @@ The vehicle model uses this with the scenario key ``contact.patches: region``.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from .base import Configuration, ContactPoints, points_from_minima
-from .diff_search import interpenetration
+from .diff_search import interpenetration, interpenetration_row, rotation_entries
 
 #: [m] spacing and half-width of the samples of h around each point (step 1)
 STEP, REACH = 0.5e-3, 12.0e-3
@@ -74,53 +75,85 @@ def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
         return points_from_minima(pair, config, index, np.zeros(0), np.zeros(0))
     R = config.rotation()
     offsets = np.arange(-REACH, REACH + 0.5 * STEP, STEP)
-    centre, m = offsets.size // 2, offsets.size
     lo, hi = np.sort(config.side * np.array(pair.wheel_domain))  # the side's wheel
     # on one lattice for every point: the points of one region, whichever method found them, see
     # the same samples
     y = np.clip(np.round(y_w[:, None] / STEP) * STEP + offsets, lo, hi)  # (k, m)
-    h, _ = _interpenetration(pair, config, R, index, y)
-    # step 1: the run of samples inside the rail around each point's own sample
-    outside = h <= 0.0
-    outside[:, centre] = False
-    samples = np.arange(m)
-    first = np.where(outside[:, :centre], samples[:centre], -1).max(axis=1) + 1
-    end = np.where(outside[:, centre + 1:], samples[centre + 1:], m).min(axis=1)
-    start_y, end_y = y[np.arange(index.size), first], y[np.arange(index.size), end - 1]
-    whole = (first > 0) & (end < m)  # the run ends inside the samples on both sides
-    inside_previous = np.r_[False, (index[1:] == index[:-1]) & whole[:-1]
-                            & (y_w[1:] >= np.minimum(start_y, end_y)[:-1])
-                            & (y_w[1:] <= np.maximum(start_y, end_y)[:-1])]
-    run = np.where((samples >= first[:, None]) & (samples < end[:, None]) & ~inside_previous[:, None], h, -np.inf)
-    # step 2: the humps, the run's samples higher than both neighbours (outside the run is lower)
-    # (a run cut by the window's end rises there: no hump, unless the wheel ends there too)
-    padded = np.pad(run, ((0, 0), (1, 1)), constant_values=-np.inf)
-    hump = (run > padded[:, :-2]) & (run >= padded[:, 2:]) & np.isfinite(run)
-    hump[:, [0, -1]] &= (y[:, [0, -1]] == lo) | (y[:, [0, -1]] == hi)
-    seed, sample = np.nonzero(hump)
-    # step 4: the largest of REFINE + 1 samples spanning the cells on either side of each hump,
-    # moved to the vertex of the parabola through it and its neighbours
-    hump_index = index[seed]
-    near = y[seed, sample, None] + np.linspace(-1.0, 1.0, REFINE + 1) * STEP
-    h_near, x_near = _interpenetration(pair, config, R, hump_index, near)
-    y_best = _peak(near, h_near, 2.0 * STEP / REFINE)
-    # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
-    rows = np.arange(seed.size)
-    cell = np.clip(np.floor((y_best - near[:, 0]) / (near[:, 1] - near[:, 0])).astype(int), 0, REFINE - 1)
-    weight = (y_best - near[rows, cell]) / (near[rows, cell + 1] - near[rows, cell])
-    x_best = (1.0 - weight) * x_near[rows, cell] + weight * x_near[rows, cell + 1]
-    # a hump found from two points of its region is one (distinct humps are a saddle apart)
-    order = np.lexsort((y_best, hump_index))
-    again = np.r_[False, (hump_index[order][1:] == hump_index[order][:-1]) & (np.diff(y_best[order]) < STEP)]
-    keep = order[~again]                                   # by configuration and y_w
-    contacts = points_from_minima(pair, config, hump_index[keep], x_best[keep], y_best[keep], R)
+    hump_index, x_best, y_best = _humps(R[index], config.lateral_displacement[index], config.vertical_position[index],
+                                        index, y_w, y, np.linspace(-1.0, 1.0, REFINE + 1) * STEP, lo, hi,
+                                        pair.wheel_table.kernel_arrays(), pair.nominal_radius,
+                                        pair.rail_table.kernel_arrays("value"))
+    contacts = points_from_minima(pair, config, hump_index, x_best, y_best, R)
     # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
     # cos(theta) (the contacts are ordered by |y_r|: matched to the humps by configuration and y_w)
     by_contact = np.lexsort((contacts.wheel[:, 1], contacts.config))
     cos = np.cos(contacts.contact_angle[by_contact])
     depth = contacts.penetration[by_contact] / cos       # h at the hump
-    contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, hump_index[keep], y_best[keep], depth)
+    contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, hump_index, y_best, depth)
     return contacts.select(contacts.penetration > 0.0)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _humps(R, gy, gz, index, y_w, y, near, lo, hi, wheel, r0, rail_surface):
+    """Steps 1, 2 and 4 for the points of configurations ``index`` (k,) at y_w (k,) [m], their
+    rotations R (k, 3, 3), Gy and Gz (k,) [m] and lattices y (k, m) [m] on the side's wheel
+    [lo, hi]: the humps' configurations, x_w and y_w [m], ordered by configuration and y_w, each
+    hump once; ``near`` the refinement's offsets (REFINE + 1,) [m]."""
+    k, m = y.shape
+    centre = m // 2
+    h, x = np.empty((k, m)), np.empty((k, m))
+    rot = np.empty(11)
+    found_index, found_y, found_x = [], [], []
+    h_near, x_near = np.empty(near.size), np.empty(near.size)
+    previous_whole, previous_lo, previous_hi = False, 0.0, 0.0
+    for p in range(k):
+        rotation_entries(R[p], rot)
+        interpenetration_row(rot, gy[p], gz[p], y[p], wheel, r0, rail_surface, h[p], x[p])
+        # step 1: the run of samples inside the rail around the point's own sample
+        first = centre
+        while first > 0 and h[p, first - 1] > 0.0:
+            first -= 1
+        end = centre + 1
+        while end < m and h[p, end] > 0.0:
+            end += 1
+        again = (p > 0 and index[p] == index[p - 1] and previous_whole and previous_lo <= y_w[p] <= previous_hi)
+        previous_whole = first > 0 and end < m     # the run ends inside the samples on both sides
+        previous_lo, previous_hi = min(y[p, first], y[p, end - 1]), max(y[p, first], y[p, end - 1])
+        if again:                                  # inside the run of the point before: found twice
+            continue
+        # step 2: the humps, the run's samples higher than both neighbours (outside the run is
+        # lower); a run cut by the window's end rises there: no hump, unless the wheel ends there
+        for j in range(first, end):
+            below = h[p, j - 1] if j > first else -np.inf
+            after = h[p, j + 1] if j + 1 < end else -np.inf
+            if not (h[p, j] > below and h[p, j] >= after and np.isfinite(h[p, j])):
+                continue
+            if (j == 0 or j == m - 1) and not (y[p, j] == lo or y[p, j] == hi):
+                continue
+            # step 4: the largest of the samples spanning the cells on either side, moved to the
+            # vertex of the parabola through it and its neighbours
+            samples = y[p, j] + near
+            interpenetration_row(rot, gy[p], gz[p], samples, wheel, r0, rail_surface, h_near, x_near)
+            best = _peak(samples, h_near, 2.0 * STEP / REFINE)
+            # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
+            cell = min(max(int(np.floor((best - samples[0]) / (samples[1] - samples[0]))), 0), near.size - 2)
+            weight = (best - samples[cell]) / (samples[cell + 1] - samples[cell])
+            found_index.append(index[p])
+            found_y.append(best)
+            found_x.append((1.0 - weight) * x_near[cell] + weight * x_near[cell + 1])
+    n = len(found_index)
+    hump_index, hump_y, hump_x = np.empty(n, dtype=np.int64), np.empty(n), np.empty(n)
+    for i in range(n):
+        hump_index[i], hump_y[i], hump_x[i] = found_index[i], found_y[i], found_x[i]
+    # by configuration and y_w (stable, as np.lexsort); a hump found from two points of its
+    # region is one (distinct humps are a saddle apart)
+    order = np.argsort(hump_y, kind="mergesort")
+    order = order[np.argsort(hump_index[order], kind="mergesort")]
+    keep = np.ones(n, dtype=np.bool_)
+    for i in range(1, n):
+        keep[i] = not (hump_index[order[i]] == hump_index[order[i - 1]] and hump_y[order[i]] - hump_y[order[i - 1]] < STEP)
+    kept = order[keep]
+    return hump_index[kept], hump_x[kept], hump_y[kept]
 
 
 def _saddle_shares(pair, config: Configuration, R, index, y, h) -> np.ndarray:
@@ -149,18 +182,17 @@ def _saddle_shares(pair, config: Configuration, R, index, y, h) -> np.ndarray:
     return shares
 
 
-def _peak(y, h, step) -> np.ndarray:
-    """For rows of samples h at equally spaced y (k, m) [m]: the y of the largest sample, moved to
-    the vertex of the parabola through it and its two neighbours where they are finite (the vertex
-    then lies within half a step of it)."""
-    rows, best = np.arange(y.shape[0]), np.argmax(h, axis=1)
-    inner = (best > 0) & (best < y.shape[1] - 1)
-    before, at, after = h[rows, np.maximum(best - 1, 0)], h[rows, best], h[rows, np.minimum(best + 1, y.shape[1] - 1)]
-    usable = inner & np.isfinite(before) & np.isfinite(after)
-    bend = np.where(usable, before - 2.0 * at + after, 0.0)
-    usable &= bend < 0.0
-    shift = 0.5 * (np.where(usable, before, 0.0) - np.where(usable, after, 0.0)) / np.where(usable, bend, -1.0)
-    return y[rows, best] + np.where(usable, shift, 0.0) * step
+@njit(cache=True, nogil=True, error_model="numpy")
+def _peak(y, h, step):
+    """For samples h at equally spaced y (m,) [m], ``step`` apart: the y of the largest sample,
+    moved to the vertex of the parabola through it and its two neighbours where they are finite
+    (the vertex then lies within half a step of it)."""
+    best = np.argmax(h)
+    if 0 < best < y.size - 1 and np.isfinite(h[best - 1]) and np.isfinite(h[best + 1]):
+        bend = h[best - 1] - 2.0 * h[best] + h[best + 1]
+        if bend < 0.0:
+            return y[best] + 0.5 * (h[best - 1] - h[best + 1]) / bend * step
+    return y[best]
 
 
 def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndarray, np.ndarray]:
