@@ -26,6 +26,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from raildyn.contact import creep_laws
 from raildyn.contact.normal import POISSON_STEEL, SHEAR_MODULUS_STEEL
 from raildyn.errors import ContactError, OptionError
 
@@ -341,19 +342,23 @@ class CreepModel:
     2. set ``options``, a table of its keyword options and their defaults (others are refused),
        ``saturates`` (True when ``|F| <= mu N``; then points with ``mu N = 0`` get zero force) and
        ``needs_rolling_speed`` (True when it reads ``state.rolling_speed``);
-    3. implement ``_forces_impl(self, state: ContactState) -> (F_x, F_y, M_z)`` for inputs that are
-       already broadcast and valid, with positive semi-axes and normal force (the public
-       :meth:`forces` sets the points without contact to zero itself).
+    3. set ``code``, its law in creep_laws.py (compiled, one contact point at a time, which the
+       vehicle dynamics also calls inside its spin balance), and return its options from
+       ``kernel_parameters()`` as that law reads them. The law sees inputs that are valid, with
+       positive semi-axes and normal force (the public :meth:`forces` sets the points without
+       contact to zero itself).
 
     :meth:`forces` (and :meth:`prepare`, for many creepages of the same contacts) checks and
     broadcasts the inputs, raises :class:`~raildyn.errors.ContactError` on invalid values, counts
-    ``calls`` and ``points``, and calls ``_forces_impl``.
+    ``calls`` and ``points``, and evaluates the law.
     """
 
     name = ""
     options: dict = {}
     saturates = True
     needs_rolling_speed = False
+    #: the model's compiled law (creep_laws.MODEL_CODES)
+    code = -1
 
     def __init__(self, **options):
         unknown = sorted(set(options) - set(self.options))
@@ -436,8 +441,18 @@ class CreepModel:
 
         return evaluate
 
+    def kernel_parameters(self) -> np.ndarray:
+        """The model's options as its compiled law reads them (creep_laws.point_forces)."""
+        return np.zeros(0)
+
     def _forces_impl(self, state: ContactState):
-        raise NotImplementedError
+        """The compiled law ``code`` (creep_laws.py) at every point of ``state``."""
+        shape = state.longitudinal.shape
+        speed = np.zeros(shape) if state.rolling_speed is None else state.rolling_speed
+        flat = [np.ascontiguousarray(np.ravel(value), dtype=float) for value in (
+            state.longitudinal, state.lateral, state.spin, state.a, state.b, state.normal_force, state.friction,
+            state.shear_modulus, state.c11, state.c22, state.c23, state.c33, speed)]
+        return tuple(value.reshape(shape) for value in creep_laws.forces(self.code, self.kernel_parameters(), *flat))
 
 
 def _check_inputs(values):
@@ -457,17 +472,6 @@ def _check_inputs(values):
         raise ContactError("creep forces: shear_modulus must be > 0 Pa")
 
 
-def _kalker_linear(state: ContactState):
-    """Kalker's linear theory (Kalker 1967; 1990 section 1.5): forces proportional to the creepages."""
-    ab = state.a * state.b
-    c = np.sqrt(ab)
-    g_ab = state.shear_modulus * ab
-    longitudinal = -g_ab * state.c11 * state.longitudinal
-    lateral = -g_ab * (state.c22 * state.lateral + c * state.c23 * state.spin)
-    spin_moment = -g_ab * c * (-state.c23 * state.lateral + c * state.c33 * state.spin)
-    return longitudinal, lateral, spin_moment
-
-
 class KalkerLinear(CreepModel):
     """Kalker's linear creep theory, not bounded by friction.
 
@@ -478,9 +482,7 @@ class KalkerLinear(CreepModel):
 
     name = "kalker-linear"
     saturates = False
-
-    def _forces_impl(self, state):
-        return _kalker_linear(state)
+    code = creep_laws.MODEL_CODES[name]
 
 
 class ShenHedrickElkins(CreepModel):
@@ -494,25 +496,7 @@ class ShenHedrickElkins(CreepModel):
     """
 
     name = "shen-hedrick-elkins"
-
-    def _forces_impl(self, state):
-        longitudinal, lateral, spin_moment = _kalker_linear(state)
-        resultant = np.hypot(longitudinal, lateral)
-        capacity = state.friction * state.normal_force
-        saturated = resultant > 3.0 * capacity  # u > 3, decided without dividing (no overflow)
-        ratio = np.where(saturated, 3.0, resultant / np.where(saturated, 1.0, capacity))
-        cubic = 1.0 - ratio / 3.0 + ratio**2 / 27.0
-        factor = np.where(saturated, capacity / np.where(saturated, resultant, 1.0), cubic)
-        return factor * longitudinal, factor * lateral, factor * spin_moment
-
-
-_LARGEST_STRESS_GRADIENT = 1e50  # beyond this Polach's functions equal their limits to machine precision
-
-
-def _bounded_ratio(numerator, denominator):
-    """``min(numerator / denominator, 1e50)`` for numerator >= 0 and denominator > 0, without overflow."""
-    safe_denominator = np.maximum(denominator, numerator / _LARGEST_STRESS_GRADIENT)
-    return np.minimum(numerator / safe_denominator, _LARGEST_STRESS_GRADIENT)
+    code = creep_laws.MODEL_CODES[name]
 
 
 class Polach(CreepModel):
@@ -559,6 +543,7 @@ class Polach(CreepModel):
     """
 
     name = "polach"
+    code = creep_laws.MODEL_CODES[name]
     options = {"adhesion_reduction": 1.0, "slip_reduction": 1.0, "friction_ratio": 1.0, "friction_decay": 0.0}
 
     def __init__(self, **options):
@@ -574,34 +559,10 @@ class Polach(CreepModel):
             )
         self.needs_rolling_speed = settings["friction_decay"] > 0.0
 
-    def _forces_impl(self, state):
-        k_a, k_s = self.settings["adhesion_reduction"], self.settings["slip_reduction"]
-        s_x, s_y, spin, a, b = state.longitudinal, state.lateral, state.spin, state.a, state.b
-        with_spin = s_y + spin * a
-        s_y_c = np.where(np.abs(with_spin) > np.abs(s_y), with_spin, s_y)
-        s_c = np.hypot(s_x, s_y_c)
-        s = np.hypot(s_x, s_y)
-        has_slip = s > 0.0
-        s_safe = np.where(has_slip, s, 1.0)
-        c_jj = np.where(has_slip, np.hypot(state.c11 * s_x, state.c22 * s_y) / s_safe, state.c22)
-        friction = state.friction
-        if self.needs_rolling_speed:
-            ratio, decay = self.settings["friction_ratio"], self.settings["friction_decay"]
-            friction = friction * ((1.0 - ratio) * np.exp(-decay * np.abs(state.rolling_speed) * s_c) + ratio)
-        capacity = state.normal_force * friction
-        g = state.shear_modulus
-        epsilon = _bounded_ratio(g * np.pi * a * b * c_jj * s_c, 4.0 * capacity)
-        adhesion = k_a * epsilon
-        force = 2.0 * capacity / np.pi * (adhesion / (1.0 + adhesion**2) + np.arctan(k_s * epsilon))
-        moving = s_c > 0.0
-        force_per_creepage = np.where(moving, force / np.where(moving, s_c, 1.0), 0.0)
-        spin_factor = 1.0 + 6.3 * (1.0 - np.exp(-a / b))
-        ab = a * b
-        epsilon_m = _bounded_ratio(8.0 * g * b * np.sqrt(ab) * state.c23 * s_c, 3.0 * spin_factor * capacity)
-        spin_moment_factor = -2.0 / 3.0 * epsilon_m / (1.0 + epsilon_m**2) ** 2  # K_M
-        # F_yS with this module's sign; -> -G (ab)**1.5 C23 phi as s_C -> 0 (s_C = 0 only where phi = 0)
-        spin_lateral = 9.0 / 16.0 * a * capacity * spin_factor * spin_moment_factor * spin / np.where(moving, s_c, 1.0)
-        return -force_per_creepage * s_x, -force_per_creepage * s_y + spin_lateral, np.zeros_like(force)
+    def kernel_parameters(self) -> np.ndarray:
+        settings = self.settings
+        return np.array([settings["adhesion_reduction"], settings["slip_reduction"], settings["friction_ratio"],
+                         settings["friction_decay"], 1.0 if self.needs_rolling_speed else 0.0])
 
 
 class Fastsim(CreepModel):
@@ -630,6 +591,7 @@ class Fastsim(CreepModel):
     """
 
     name = "fastsim"
+    code = creep_laws.MODEL_CODES[name]
     options = {"strips": 25, "elements": 25}
 
     def __init__(self, **options):
@@ -637,52 +599,15 @@ class Fastsim(CreepModel):
         if not all(isinstance(self.settings[key], int) and self.settings[key] >= 2 for key in self.options):
             raise OptionError(f"creep model 'fastsim': strips and elements must be integers >= 2; got {self.settings}")
         strips, elements = self.settings["strips"], self.settings["elements"]
-        self._lateral = -1.0 + (2.0 * np.arange(strips) + 1.0) / strips  # y_j / b
-        self._half_length = np.sqrt(1.0 - self._lateral**2)  # a_j / a
+        lateral = -1.0 + (2.0 * np.arange(strips) + 1.0) / strips  # y_j / b
+        half_length = np.sqrt(1.0 - lateral**2)  # a_j / a
         # Integral of 1 - x**2 - y**2 over the unit disc by this midpoint grid (pi/2 when continuous).
-        x_mid = self._half_length * (1.0 - (2.0 * np.arange(elements)[:, None] + 1.0) / elements)
-        cell = (2.0 * self._half_length / elements) * (2.0 / strips)
-        self._grid_pressure_integral = np.sum((self._half_length**2 - x_mid**2) * cell)
+        x_mid = half_length * (1.0 - (2.0 * np.arange(elements)[:, None] + 1.0) / elements)
+        cell = (2.0 * half_length / elements) * (2.0 / strips)
+        self._grid_pressure_integral = np.sum((half_length**2 - x_mid**2) * cell)
 
-    def _forces_impl(self, state):
-        elements = self.settings["elements"]
-        a, b, g = (value[..., None] for value in (state.a, state.b, state.shear_modulus))
-        xi_x, xi_y, spin = (value[..., None] for value in (state.longitudinal, state.lateral, state.spin))
-        per_flex_x = 3.0 * state.c11[..., None] * g / (8.0 * a)  # 1 / L1
-        per_flex_y = 3.0 * state.c22[..., None] * g / (8.0 * a)  # 1 / L2
-        per_flex_spin = 4.0 * state.c23[..., None] * g / (np.pi * a * np.sqrt(a / b))  # 1 / L3
-        y = b * self._lateral
-        half_length = a * self._half_length
-        dx = 2.0 * half_length / elements
-        area = dx * (2.0 * b / len(self._lateral))
-        # mu p(x, y) = bound_scale (a_j**2 - x**2): parabolic, carrying N on this grid.
-        capacity = state.friction * state.normal_force
-        bound_scale = (capacity / (self._grid_pressure_integral * state.a**3 * state.b))[..., None]
-        rate_x = -(xi_x * per_flex_x - spin * y * per_flex_spin)  # d(traction_x)/d(travel), constant on a strip
-        rate_y = -xi_y * per_flex_y
-        spin_rate = -0.5 * spin * per_flex_spin  # times (x_old**2 - x_new**2)
-        traction_x = np.zeros_like(y)
-        traction_y = np.zeros_like(y)
-        force_x = np.zeros_like(y)
-        force_y = np.zeros_like(y)
-        moment = np.zeros_like(y)
-        x_old = half_length
-        for element in range(elements):
-            x_new = half_length - (element + 0.5) * dx
-            travel = x_old - x_new
-            traction_x = traction_x + rate_x * travel
-            traction_y = traction_y + rate_y * travel + spin_rate * (x_old**2 - x_new**2)
-            bound = bound_scale * (half_length**2 - x_new**2)
-            magnitude = np.hypot(traction_x, traction_y)
-            sliding = magnitude > bound
-            scale = np.where(sliding, bound / np.where(sliding, magnitude, 1.0), 1.0)
-            traction_x = traction_x * scale
-            traction_y = traction_y * scale
-            force_x += traction_x
-            force_y += traction_y
-            moment += x_new * traction_y - y * traction_x
-            x_old = x_new
-        return np.sum(force_x * area, -1), np.sum(force_y * area, -1), np.sum(moment * area, -1)
+    def kernel_parameters(self) -> np.ndarray:
+        return np.array([self.settings["strips"], self.settings["elements"], self._grid_pressure_integral], dtype=float)
 
 
 CREEP_MODELS = {model.name: model for model in (Fastsim, KalkerLinear, Polach, ShenHedrickElkins)}
