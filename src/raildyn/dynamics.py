@@ -15,7 +15,7 @@ relaxes with the time constant I_y V / (2 f_11 r0^2), about 0.2 ms at 40 km/h, t
 than any motion of interest; as a degree of freedom it is the stiffest of the model (eigenvalue
 -5155 1/s on the Manchester Wagon) and limits an explicit method's step to 0.6 ms, quasi-static
 the contact bounce (1500 rad/s) allows about 2 ms. The balance is solved by two secant steps on
-the creep moment, which is monotone in the spin (``_balance_spin``). The car body's x is held at
+the creep moment, which is monotone in the spin (spin_balance.py, compiled with the creep laws). The car body's x is held at
 0: the vehicle is moved along the track at the constant speed V through it.
 
 Kinematics are exact in the track geometry (positions of attachment points in the fixed frame,
@@ -57,24 +57,15 @@ import numpy as np
 from .contact import backend_for
 from .contact.base import make_configuration
 from .contact.patches import region_contacts
-from .contact.creep import creepages, get_creep_model
+from .contact.creep import get_creep_model, reference_speed
 from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_geometry, hertz_loaded, normal_force, relative_curvatures
 from .errors import ContactError, OptionError
+from .spin_balance import creep_forces
 from .vehicle.elements import suspension_forces
 
 GRAVITY = 9.81  # [m/s^2]
 _E_Y = np.array([0.0, 1.0, 0.0])
 _MIN_CURVATURE = 1e-3  # [1/m] floor of the relative lateral curvature B (conformal contact)
-
-
-def _secant(x0, m0, x1, m1, limit):
-    """Secant step towards m = 0 from (x0, m0), (x1, m1) for m falling with x: the slope is taken
-    at least _SPIN_SLOPE_FLOOR steep and the result kept within [-limit, limit], so the step is a
-    continuous function of its inputs (an integrator needs that) and stays bounded where m hardly
-    depends on x."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slope = np.where(x1 != x0, (m1 - m0) / (x1 - x0), 0.0)
-    return np.clip(x1 - m1 / np.minimum(slope, -_SPIN_SLOPE_FLOOR), -limit, limit)
 
 
 def cross(a, b) -> np.ndarray:
@@ -203,13 +194,6 @@ class WheelRailSettings:
 SPIN_MODELS = ("quasi-static", "dynamic")
 #: the allowed values of WheelRailSettings.patches
 PATCH_MODELS = ("region", "point")
-#: [rad/s] the first secant step of the quasi-static spin balance (spin perturbations on curves
-#: are V dr / (2 r0^2) ~ 0.1 rad/s)
-_SPIN_PROBE = 0.01
-#: [N m s/rad] floor of the secant's |dM/d spin|: about 3 % of the unsaturated tread value
-#: 2 f_11 r0^2 / V (4e5 at 40 km/h). Where every contact of a wheelset saturates, the moment
-#: hardly depends on the spin, and a bare secant step would send it far away
-_SPIN_SLOPE_FLOOR = 1.0e4
 #: the largest quasi-static spin perturbation, as a longitudinal slip at r0: 5 % (the creep
 #: forces have long saturated there)
 _SPIN_SLIP_LIMIT = 0.05
@@ -356,29 +340,22 @@ class VehicleModel:
         f_normal = N[:, None] * normal
         if self.creep_enabled and points.size:
             ellipse = hertz_loaded(geometry, N)
-            creep_of = self.creep.prepare(ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N, wr.friction,
-                                          self.shear_modulus, wr.poisson, rolling_speed=self.speed)
-            spin_velocity = cross(axle, arm)  # point velocity per unit spin perturbation
-
-            def creep_forces(delta):
-                """Creep forces (..., k, 3) and spin moments (..., k) with the spin perturbations
-                delta (..., w) added (leading axes: several trial perturbations in one call)."""
-                velocity = point_velocity + delta[..., wheelset, None] * spin_velocity
-                omega = kin["omega_total"][body] + delta[..., wheelset, None] * axle
-                xi_x, xi_y, phi = creepages(np.einsum("...ki,ki->...k", velocity, t_long),
-                                            np.einsum("...ki,ki->...k", velocity, t_lat),
-                                            np.einsum("...ki,ki->...k", omega, normal), self.speed)
-                creep = creep_of(xi_x, xi_y, phi)
-                return creep.longitudinal[..., None] * t_long + creep.lateral[..., None] * t_lat, creep.spin_moment
-
-            if self.spin_states:
-                delta = np.zeros(w)
-            else:
-                delta = self._balance_spin(creep_forces, wheelset, arm, normal, axle, f_normal, axle_moment)
+            law = self.creep.contacts(ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N, wr.friction,
+                                      self.shear_modulus, wr.poisson, rolling_speed=self.speed)
+            balance = not self.spin_states
+            fixed = np.bincount(wheelset, np.einsum("ki,ki->k", axle, cross(arm, f_normal)), minlength=w) + axle_moment \
+                if balance else np.zeros(w)
+            delta, f_creep, mz, finite = creep_forces(
+                balance, self.creep.code, self.creep.kernel_parameters(), wheelset, fixed,
+                _SPIN_SLIP_LIMIT * self.speed / a.radius, point_velocity, kin["omega_total"][body], axle, arm, t_long,
+                t_lat, normal, law.a, law.b, law.normal_force, law.friction, law.shear_modulus, *law.coefficients,
+                law.rolling_speed, reference_speed(self.speed), law.contact)
+            if not finite:
+                raise ContactError("creep forces: the creepages of a contact are not finite")
+            if balance:
                 kin["spin_speed"] = kin["spin_speed"] + delta
                 kin["omega_total"] = kin["omega_total"].copy()
                 kin["omega_total"][ws] += delta[:, None] * kin["axle"]
-            f_creep, mz = creep_forces(delta)
         else:
             f_creep, mz = np.zeros((points.size, 3)), np.zeros(points.size)
         f = f_normal + f_creep
@@ -391,28 +368,6 @@ class VehicleModel:
                       normal_force=N, force_aux=f_aux, penetration=points.penetration,
                       contact_angle=points.contact_angle, rolling_radius=points.rolling_radius)
         return force, moment, record
-
-    def _balance_spin(self, creep_forces, wheelset, arm, normal, axle, f_normal, axle_moment):
-        """Spin perturbations (w,) [rad/s] at which the moments about each axle balance:
-        a . (sum of arm x f + mz n over its contacts) + axle_moment = 0. The creep moment falls
-        monotonically with the spin (more spin, more braking creepage), nearly linearly until the
-        creep saturates: two secant steps from 0 and _SPIN_PROBE (evaluated in one call), safeguarded
-        by :func:`_secant`."""
-        w = self.a.wheelsets.size
-        per_wheelset = np.zeros((wheelset.size, w))
-        per_wheelset[np.arange(wheelset.size), wheelset] = 1.0
-        # the normal forces' share does not depend on the spin: once, not in every trial
-        fixed = np.einsum("ki,ki->k", axle, cross(arm, f_normal)) @ per_wheelset + axle_moment
-
-        def moment(delta):
-            f_creep, mz = creep_forces(delta)
-            return np.einsum("ki,...ki->...k", axle, cross(arm, f_creep) + mz[..., None] * normal) @ per_wheelset + fixed
-
-        limit = _SPIN_SLIP_LIMIT * self.speed / self.a.radius
-        x0, x1 = np.zeros(w), np.full(w, _SPIN_PROBE)
-        m0, m1 = moment(np.stack([x0, x1]))
-        x2 = _secant(x0, m0, x1, m1, limit)
-        return _secant(x1, m1, x2, moment(x2), limit)
 
     # ------------------------------------------------------------------ right-hand side
     def accelerations(self, t, state, record: dict | None = None):

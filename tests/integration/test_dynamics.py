@@ -101,24 +101,27 @@ def test_free_wheelset_oscillates_with_klingels_wavelength():
 
 def test_rosenbrock_and_dormand_prince_agree_through_a_flange_impact():
     # the wagon's leading wheelset runs into the S-curve's first R = 190 m curve (no transition)
-    # and strikes its flange: ROS34PW2 (reused Jacobian) at its default rtol 1e-4 gives the motion
-    # and wheel forces of RK45 (explicit) at rtol 1e-6 (independent integrations of the same
-    # equations). RK45 at 1e-4 is itself no reference here: changing its rtol by 1 % moves its Q by
-    # 1.4 % of the peak (RMS) through the impact
+    # and strikes its flange: ROS34PW2 (reused Jacobian) at its default tolerances gives the
+    # motion and wheel forces of RK45 (explicit) at tolerances 10 to 100 times tighter, a
+    # converged reference (independent integrations of the same equations). RK45 at the default
+    # tolerances is no reference: at rtol 1e-4 it is 0.5 % of the peak Q away from it, at rtol
+    # 1e-6 with the default absolute tolerances 2 %
     from raildyn.scenario import compare_results
 
     vehicle = Vehicle.from_yaml("vehicles/manchester_wagon.yaml")
+    defaults = SolverSettings()
+    tight = SolverSettings(method="RK45", rtol=1e-6, atol_position=0.1 * defaults.atol_position,
+                           atol_velocity=0.1 * defaults.atol_velocity)
     runs = [simulate(Assembly.from_vehicle(vehicle), Track.from_yaml("tracks/s_curve_r190.yaml"),
                      WheelRailSettings(pair=PAIR, creep_model="shen-hedrick-elkins"), speed=40 / 3.6, duration=1.0,
-                     start=32.0, solver=SolverSettings(method=method, rtol=rtol))
-            for method, rtol in (("ROS34PW2", 1e-4), ("RK45", 1e-6))]
+                     start=32.0, solver=solver) for solver in (defaults, tight)]
     for run in runs:
         assert run.success, run.message
     Y = runs[1]["wheelset_1.left.Y [N]"]
     assert np.max(np.abs(Y)) > 20e3                       # the flange impact happened in the window
     row = compare_results(runs, wheel="wheelset_1.left")[1]
     assert row["lateral_displacement [mm]"] < 0.01
-    assert row["Q [%]"] < 2.0 and row["Y [%]"] < 2.0
+    assert row["Q [%]"] < 1.0 and row["Y [%]"] < 1.0
     lateral = [run["wheelset_1.lateral_displacement [m]"] for run in runs]
     assert np.sqrt(np.mean((lateral[0] - lateral[1]) ** 2)) < 0.02 * MM
 

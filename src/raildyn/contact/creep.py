@@ -333,6 +333,19 @@ class ContactState(NamedTuple):
     rolling_speed: np.ndarray | None  # V [m/s] where given
 
 
+class PreparedContacts(NamedTuple):
+    """Checked, broadcast contact inputs of a creep model (:meth:`CreepModel.contacts`), SI."""
+
+    a: np.ndarray              # semi-axis in the rolling direction [m] (1 where no contact)
+    b: np.ndarray              # lateral semi-axis [m] (1 where no contact)
+    normal_force: np.ndarray   # N [N] (1 where no contact)
+    friction: np.ndarray       # mu [-] (1 where no contact)
+    shear_modulus: np.ndarray  # G [Pa]
+    coefficients: tuple        # Kalker's C11, C22, C23, C33
+    rolling_speed: np.ndarray  # V [m/s] (0 where not given)
+    contact: np.ndarray        # True where the point carries contact
+
+
 class CreepModel:
     """Base class of the creep-force models.
 
@@ -406,26 +419,35 @@ class CreepModel:
         return self.prepare(semi_axis_longitudinal, semi_axis_lateral, normal_force, friction, shear_modulus,
                             poisson, rolling_speed)(longitudinal_creepage, lateral_creepage, spin_creepage)
 
-    def prepare(self, semi_axis_longitudinal, semi_axis_lateral, normal_force, friction,
-                shear_modulus=SHEAR_MODULUS_STEEL, poisson=POISSON_STEEL, rolling_speed=None):
-        """The creep forces of fixed contacts as a function of their creepages: returns
-        ``evaluate(xi_x, xi_y, phi) -> CreepForces``, the creepages broadcast against the contacts
-        (leading axes: several trials of one set of contacts). The contacts are checked and Kalker's
-        coefficients computed once, not at every trial. Arguments as in :meth:`forces`."""
+    def contacts(self, semi_axis_longitudinal, semi_axis_lateral, normal_force, friction,
+                 shear_modulus=SHEAR_MODULUS_STEEL, poisson=POISSON_STEEL, rolling_speed=None) -> "PreparedContacts":
+        """The contacts' inputs checked and broadcast, with Kalker's coefficients (C11, C22, C23,
+        C33) and where they carry contact (``contact``; elsewhere a, b, N and mu are set to 1 and
+        the force is zero): what :meth:`prepare` and the vehicle dynamics' compiled spin balance
+        evaluate the law with. Arguments as in :meth:`forces`."""
         if self.needs_rolling_speed and rolling_speed is None:
             raise OptionError(f"creep model {self.name!r} with options {self.settings} needs rolling_speed [m/s]")
         names = ("semi_axis_longitudinal", "semi_axis_lateral", "normal_force", "friction", "shear_modulus", "poisson",
                  "rolling_speed")
         given = (semi_axis_longitudinal, semi_axis_lateral, normal_force, friction, shear_modulus, poisson,
                  0.0 if rolling_speed is None else rolling_speed)
-        values = np.broadcast_arrays(*(np.asarray(value, float) for value in given))
+        values = [np.array(value) for value in np.broadcast_arrays(*(np.asarray(value, float) for value in given))]
         _check_inputs(dict(zip(names, values)))
         a, b, force, mu, modulus, nu, speed = values
         contact = (force > 0.0) & (a > 0.0) & (b > 0.0)
         if self.saturates:
             contact &= mu > 0.0
         a, b, force, mu = (np.where(contact, value, 1.0) for value in (a, b, force, mu))
-        coefficients = kalker_coefficients(a / b, nu)
+        return PreparedContacts(a, b, force, mu, modulus, kalker_coefficients(a / b, nu), speed, contact)
+
+    def prepare(self, semi_axis_longitudinal, semi_axis_lateral, normal_force, friction,
+                shear_modulus=SHEAR_MODULUS_STEEL, poisson=POISSON_STEEL, rolling_speed=None):
+        """The creep forces of fixed contacts as a function of their creepages: returns
+        ``evaluate(xi_x, xi_y, phi) -> CreepForces``, the creepages broadcast against the contacts
+        (leading axes: several trials of one set of contacts). The contacts are checked and Kalker's
+        coefficients computed once, not at every trial. Arguments as in :meth:`forces`."""
+        a, b, force, mu, modulus, coefficients, speed, contact = self.contacts(
+            semi_axis_longitudinal, semi_axis_lateral, normal_force, friction, shear_modulus, poisson, rolling_speed)
 
         def evaluate(longitudinal_creepage, lateral_creepage, spin_creepage) -> CreepForces:
             creepages = [np.asarray(value, float) for value in (longitudinal_creepage, lateral_creepage, spin_creepage)]

@@ -1,0 +1,121 @@
+"""The creep forces of a vehicle's wheel-rail contacts with the wheelsets' quasi-static spin, compiled.
+
+With a quasi-static spin (dynamics.py's module docstring) each wheelset's spin perturbation delta
+[rad/s] about V/r0 is the one at which the moments about its axle balance:
+
+    a . (sum over its contacts of arm x (f_normal + f_creep(delta)) + M_z(delta) n) + M_other = 0
+
+The creep moment falls monotonically with the spin (more spin, more braking creepage), nearly
+linearly until the creep saturates: two secant steps from 0 and SPIN_PROBE, safeguarded by
+:func:`_secant` (a slope at least SPIN_SLOPE_FLOOR steep, the result within +-limit), so that the
+result is a continuous function of the state, as an integrator needs.
+
+At every trial the creepages of each contact are those of the wheel material point,
+
+    xi_x = v . t_x / V_ref,   xi_y = v . t_y / V_ref,   phi = omega . n / V_ref
+
+with v = v_0 + delta (a x arm), omega = omega_0 + delta a (creep.py's conventions), and the forces
+those of the creep model's compiled law (contact/creep_laws.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .contact.creep_laws import point_forces
+
+#: [rad/s] the first secant step of the quasi-static spin balance (spin perturbations on curves
+#: are V dr / (2 r0^2) ~ 0.1 rad/s)
+SPIN_PROBE = 0.01
+#: [N m s/rad] floor of the secant's |dM/d spin|: about 3 % of the unsaturated tread value
+#: 2 f_11 r0^2 / V (4e5 at 40 km/h). Where every contact of a wheelset saturates, the moment
+#: hardly depends on the spin, and a bare secant step would send it far away
+SPIN_SLOPE_FLOOR = 1.0e4
+
+
+@njit(cache=True, nogil=True)
+def _secant(x0, m0, x1, m1, limit):
+    """Secant step towards m = 0 from (x0, m0), (x1, m1) for m falling with x (module docstring)."""
+    slope = (m1 - m0) / (x1 - x0) if x1 != x0 else 0.0
+    return min(max(x1 - m1 / min(slope, -SPIN_SLOPE_FLOOR), -limit), limit)
+
+
+@njit(cache=True, nogil=True)
+def _dot(u, v):
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+
+@njit(cache=True, nogil=True)
+def _trial(delta, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat, normal, a, b, N, mu, G,
+           c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment):
+    """Creep forces (k, 3) and spin moments (k,) into ``creep`` and ``spin_moment`` with the spin
+    perturbations delta (w,); returns False where a creepage is not finite."""
+    finite = True
+    for k in range(wheelset.size):
+        if not contact[k]:
+            creep[k] = 0.0
+            spin_moment[k] = 0.0
+            continue
+        d = delta[wheelset[k]]
+        spin_velocity = np.array([axle[k, 1] * arm[k, 2] - axle[k, 2] * arm[k, 1], axle[k, 2] * arm[k, 0] - axle[k, 0] * arm[k, 2],
+                                  axle[k, 0] * arm[k, 1] - axle[k, 1] * arm[k, 0]])           # a x arm
+        v = velocity[k] + d * spin_velocity
+        w = omega[k] + d * axle[k]
+        xi_x, xi_y, phi = _dot(v, t_long[k]) / reference_speed, _dot(v, t_lat[k]) / reference_speed, _dot(w, normal[k]) / reference_speed
+        finite = finite and np.isfinite(xi_x) and np.isfinite(xi_y) and np.isfinite(phi)
+        fx, fy, mz = point_forces(model, parameters, xi_x, xi_y, phi, a[k], b[k], N[k], mu[k], G[k], c11[k], c22[k],
+                                  c23[k], c33[k], V[k])
+        creep[k] = fx * t_long[k] + fy * t_lat[k]
+        spin_moment[k] = mz
+    return finite
+
+
+@njit(cache=True, nogil=True)
+def _axle_moments(delta, fixed, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat, normal, a, b,
+                  N, mu, G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment):
+    """The moments about each axle (w,) at the spin perturbations delta (w,), and whether the
+    creepages were finite."""
+    finite = _trial(delta, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat, normal, a, b, N, mu,
+                    G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment)
+    moments = fixed.copy()
+    for k in range(wheelset.size):
+        f, r = creep[k], arm[k]
+        torque = np.array([r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]])
+        moments[wheelset[k]] += _dot(axle[k], torque + spin_moment[k] * normal[k])
+    return moments, finite
+
+
+@njit(cache=True, nogil=True)
+def creep_forces(balance, model, parameters, wheelset, fixed, limit, velocity, omega, axle, arm, t_long, t_lat, normal,
+                 a, b, N, mu, G, c11, c22, c23, c33, V, reference_speed, contact):
+    """Creep forces (k, 3) [N, world] and spin moments (k,) [N m] of k contacts of the wheelsets
+    ``wheelset`` (k,), and the wheelsets' spin perturbations (w,) [rad/s]: those that balance the
+    moments about the axles (``balance``; ``fixed`` (w,) [N m] the moments of all other forces,
+    ``limit`` (w,) [rad/s] the largest perturbation), else 0. Per contact: the wheel material
+    point's velocity (k, 3) [m/s] and the wheelset's angular velocity (k, 3) [rad/s] without the
+    perturbation, the axle direction, the arm from the wheelset's centre, the contact frame
+    (t_x, t_y, n) (k, 3), the creep law's inputs (creep.CreepModel.contacts, with ``contact``)
+    and the creepages' reference speed [m/s]. Also returns whether every creepage was finite."""
+    w = fixed.size
+    k = wheelset.size
+    creep, spin_moment = np.zeros((k, 3)), np.zeros(k)
+    delta = np.zeros(w)
+    finite = True
+    if balance:
+        x1 = np.full(w, SPIN_PROBE)
+        m0, ok0 = _axle_moments(delta, fixed, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat,
+                                normal, a, b, N, mu, G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment)
+        m1, ok1 = _axle_moments(x1, fixed, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat,
+                                normal, a, b, N, mu, G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment)
+        x2 = np.empty(w)
+        for j in range(w):
+            x2[j] = _secant(0.0, m0[j], x1[j], m1[j], limit[j])
+        m2, ok2 = _axle_moments(x2, fixed, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat,
+                                normal, a, b, N, mu, G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment)
+        for j in range(w):
+            delta[j] = _secant(x1[j], m1[j], x2[j], m2[j], limit[j])
+        finite = ok0 and ok1 and ok2
+    finite = _trial(delta, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat, normal, a, b, N, mu,
+                    G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment) and finite
+    return delta, creep, spin_moment, finite
