@@ -24,6 +24,7 @@ import difflib
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 from scipy.interpolate import PchipInterpolator
 
 from raildyn.contact import creep_laws
@@ -287,16 +288,36 @@ def kalker_coefficients(a_over_b, poisson=POISSON_STEEL):
     C11, C22, C23, C33 : ndarray
         Dimensionless coefficients of the broadcast shape of the inputs.
     """
-    log_ratio = np.log(np.asarray(a_over_b, float))
-    clipped = np.clip(log_ratio, _LOG_A_OVER_B[0], _LOG_A_OVER_B[-1])
-    beyond = np.where(log_ratio < clipped, log_ratio - clipped, 0.0)[..., None] * _END_SLOPES[0] + np.where(
-        log_ratio > clipped, log_ratio - clipped, 0.0
-    )[..., None] * _END_SLOPES[1]
-    table = np.exp(_LOG_COEFFICIENT_SPLINE(clipped) + beyond).reshape(*log_ratio.shape, 4, 3)
-    nu = np.asarray(poisson, float)[..., None]
-    weights = np.stack([8.0 * (nu - 0.25) * (nu - 0.5), -16.0 * nu * (nu - 0.5), 8.0 * nu * (nu - 0.25)], -1)
-    coefficients = 1.0 / np.sum(weights / table, axis=-1)
-    return tuple(np.moveaxis(coefficients, -1, 0))
+    log_ratio, nu = np.broadcast_arrays(np.log(np.asarray(a_over_b, float)), np.asarray(poisson, float))
+    coefficients = _kalker_kernel(np.ascontiguousarray(log_ratio).ravel(), np.ascontiguousarray(nu).ravel(),
+                                  _LOG_A_OVER_B, _LOG_COEFFICIENT_SPLINE.c, _END_SLOPES)
+    return tuple(row.reshape(log_ratio.shape) for row in coefficients)
+
+
+@njit(cache=True, nogil=True)
+def _kalker_kernel(log_ratio, nu, knots, spline, end_slopes):
+    """:func:`kalker_coefficients` at points (n,): rows C11, C22, C23, C33 (4, n), from the PCHIP
+    polynomials ``spline`` (4 powers, intervals, 12 columns: coefficient-major, nu-minor) of ln C
+    over ln(a/b) on ``knots`` and the end slopes (2, 12) beyond them."""
+    n = log_ratio.size
+    out = np.empty((4, n))
+    last = knots.size - 2
+    for i in range(n):
+        v = min(max(log_ratio[i], knots[0]), knots[-1])
+        j = min(max(np.searchsorted(knots, v, side="right") - 1, 0), last)
+        dx = v - knots[j]
+        below, above = min(log_ratio[i] - v, 0.0), max(log_ratio[i] - v, 0.0)
+        w = nu[i]
+        weights = (8.0 * (w - 0.25) * (w - 0.5), -16.0 * w * (w - 0.5), 8.0 * w * (w - 0.25))
+        for q in range(4):
+            inverse = 0.0
+            for column in range(3):
+                c = 3 * q + column
+                value = ((spline[0, j, c] * dx + spline[1, j, c]) * dx + spline[2, j, c]) * dx + spline[3, j, c]
+                value += below * end_slopes[0, c] + above * end_slopes[1, c]
+                inverse += weights[column] / np.exp(value)
+            out[q, i] = 1.0 / inverse
+    return out
 
 
 # --------------------------------------------------------------------------------------------------

@@ -35,7 +35,7 @@ in N, lengths in m, pressures and moduli in Pa, stiffness in N/m**1.5.
 from typing import NamedTuple
 
 import numpy as np
-from scipy.special import ellipe, ellipk, elliprd
+from numba import njit
 
 from raildyn.errors import ContactError
 
@@ -96,6 +96,46 @@ def contact_modulus(youngs_modulus=YOUNGS_MODULUS_STEEL, poisson=POISSON_STEEL):
     return np.asarray(youngs_modulus, float) / (2.0 * (1.0 - np.asarray(poisson, float) ** 2))
 
 
+@njit(cache=True, nogil=True)
+def _carlson_rf(x, y, z):
+    """Carlson's R_F(x, y, z) by the duplication theorem (Carlson 1995; Numerical Recipes 6.11),
+    relative error below 1e-16 (ERRTOL 0.0025)."""
+    while True:
+        sx, sy, sz = np.sqrt(x), np.sqrt(y), np.sqrt(z)
+        lam = sx * (sy + sz) + sy * sz
+        x, y, z = 0.25 * (x + lam), 0.25 * (y + lam), 0.25 * (z + lam)
+        mean = (x + y + z) / 3.0
+        dx, dy, dz = (mean - x) / mean, (mean - y) / mean, (mean - z) / mean
+        if max(abs(dx), abs(dy), abs(dz)) <= 0.0025:
+            break
+    e2, e3 = dx * dy - dz * dz, dx * dy * dz
+    return (1.0 + (e2 / 24.0 - 0.1 - 3.0 / 44.0 * e3) * e2 + e3 / 14.0) / np.sqrt(mean)
+
+
+@njit(cache=True, nogil=True)
+def _carlson_rd(x, y, z):
+    """Carlson's R_D(x, y, z) by the duplication theorem (Carlson 1995; Numerical Recipes 6.11),
+    relative error below 1e-16 (ERRTOL 0.0015)."""
+    total, factor = 0.0, 1.0
+    while True:
+        sx, sy, sz = np.sqrt(x), np.sqrt(y), np.sqrt(z)
+        lam = sx * (sy + sz) + sy * sz
+        total += factor / (sz * (z + lam))
+        factor *= 0.25
+        x, y, z = 0.25 * (x + lam), 0.25 * (y + lam), 0.25 * (z + lam)
+        mean = 0.2 * (x + y + 3.0 * z)
+        dx, dy, dz = (mean - x) / mean, (mean - y) / mean, (mean - z) / mean
+        if max(abs(dx), abs(dy), abs(dz)) <= 0.0015:
+            break
+    ea, eb = dx * dy, dz * dz
+    ec, ed = ea - eb, ea - 6.0 * eb
+    ee = ed + ec + ec
+    c1, c2, c3, c4 = 3.0 / 14.0, 1.0 / 6.0, 9.0 / 22.0, 3.0 / 26.0
+    series = 1.0 + ed * (-c1 + 0.25 * c3 * ed - 1.5 * c4 * dz * ee) + dz * (c2 * ee + dz * (-c3 * ec + dz * c4 * ea))
+    return 3.0 * total + factor * series / (mean * np.sqrt(mean))
+
+
+@njit(cache=True, nogil=True)
 def _log_ratio_and_slope(t):
     """``h(t) = ln(A_max / A_min)`` (Johnson eq. 4.39) and ``h'(t)`` at ``t = ln(c_major / c_minor)``.
 
@@ -105,37 +145,42 @@ def _log_ratio_and_slope(t):
     """
     complement = np.exp(-2.0 * t)  # 1 - m = (c_minor / c_major)**2
     m = -np.expm1(-2.0 * t)
-    lateral_integral = elliprd(0.0, 1.0, complement)  # 3 (E/(1-m) - K) / m
-    major_integral = elliprd(0.0, complement, 1.0)  # 3 (K - E) / m
-    first, second = ellipk(m), ellipe(m)
-    accurate = t > _SMALLEST_T_FOR_SLOPE
-    m_guarded = np.where(accurate, m, 1.0)
-    slope = np.where(
-        accurate,
-        3.0 * (2.0 * second - complement * first) / (complement * m_guarded * lateral_integral)
-        - 3.0 * second / (m_guarded * major_integral),
-        1.5,
-    )
+    lateral_integral = _carlson_rd(0.0, 1.0, complement)  # 3 (E/(1-m) - K) / m
+    major_integral = _carlson_rd(0.0, complement, 1.0)  # 3 (K - E) / m
+    first = _carlson_rf(0.0, complement, 1.0)             # K(m), DLMF 19.25.1
+    second = first - m * major_integral / 3.0             # E(m)
+    slope = 1.5
+    if t > _SMALLEST_T_FOR_SLOPE:
+        slope = 3.0 * (2.0 * second - complement * first) / (complement * m * lateral_integral) - 3.0 * second / (m * major_integral)
     return np.log(lateral_integral / major_integral), slope, first, major_integral
 
 
+@njit(cache=True, nogil=True)
 def _solve_axis_ratio(curvature_ratio):
-    """Solve Johnson's eq. 4.39 for ``t = ln(c_major / c_minor)`` given ``A_max / A_min >= 1``.
+    """Solve Johnson's eq. 4.39 for ``t = ln(c_major / c_minor)`` given ``A_max / A_min >= 1`` (n,).
 
     ``h(t)`` is increasing and convex with slope between 3/2 and 2, so Newton's method started from
-    the upper bound ``t = ln(ratio) / 1.5`` decreases monotonically to the root without overshoot, for
-    every point of the array at once (4 iterations for ratios up to 1e4). Returns ``t``, ``K(m)`` and
-    ``R_D(0, 1-m, 1)`` at the root.
+    the upper bound ``t = ln(ratio) / 1.5`` decreases monotonically to the root without overshoot
+    (4 iterations for ratios up to 1e4). Returns ``t``, ``K(m)`` and ``R_D(0, 1-m, 1)`` at the
+    root, and whether every point converged.
     """
-    target = np.log(curvature_ratio)
-    t = target / 1.5
-    for _ in range(_NEWTON_MAX_ITERATIONS):
-        log_ratio, slope, first_kind, major_integral = _log_ratio_and_slope(t)
-        step = (log_ratio - target) / slope
-        if np.all(np.abs(step) <= _NEWTON_TOLERANCE * np.maximum(1.0, t)):
-            return t, first_kind, major_integral
-        t = np.maximum(t - step, 0.0)
-    raise ContactError(f"Hertz eccentricity did not converge for curvature ratios up to {np.max(curvature_ratio):.3g}")
+    n = curvature_ratio.size
+    t, first_kind, major_integral = np.empty(n), np.empty(n), np.empty(n)
+    converged = True
+    for i in range(n):
+        target = np.log(curvature_ratio[i])
+        ti = target / 1.5
+        done = False
+        for _ in range(_NEWTON_MAX_ITERATIONS):
+            log_ratio, slope, first, major = _log_ratio_and_slope(ti)
+            step = (log_ratio - target) / slope
+            if abs(step) <= _NEWTON_TOLERANCE * max(1.0, ti):
+                done = True
+                break
+            ti = max(ti - step, 0.0)
+        t[i], first_kind[i], major_integral[i] = ti, first, major
+        converged = converged and done
+    return t, first_kind, major_integral, converged
 
 
 class _EllipseGeometry(NamedTuple):
@@ -164,7 +209,11 @@ def _ellipse_geometry(curvature_longitudinal, curvature_lateral, youngs_modulus,
         )
     e_star = contact_modulus(youngs_modulus, poisson)
     smaller = np.minimum(curvature_longitudinal, curvature_lateral)
-    t, first_kind, major_integral = _solve_axis_ratio(np.maximum(curvature_longitudinal, curvature_lateral) / smaller)
+    ratio = np.maximum(curvature_longitudinal, curvature_lateral) / smaller
+    t, first_kind, major_integral, converged = _solve_axis_ratio(np.ascontiguousarray(ratio, dtype=float).ravel())
+    if not converged:
+        raise ContactError(f"Hertz eccentricity did not converge for curvature ratios up to {np.max(ratio):.3g}")
+    t, first_kind, major_integral = (value.reshape(ratio.shape) for value in (t, first_kind, major_integral))
     # Johnson eq. 4.39c with (K - E)/m = R_D(0, 1-m, 1)/3: c_major**3 = N R_D / (2 pi E_star A_min).
     size = np.cbrt(major_integral / (2.0 * np.pi * e_star * smaller))
     # delta = 3 N K / (2 pi c_major E_star) = N**(2/3) / stiffness**(2/3).
