@@ -55,8 +55,16 @@ def cant_rotation(cant_angle) -> np.ndarray:
 
 
 def auxiliary_frame(heading, cant_angle) -> np.ndarray:
-    """[i_r j_r k_r] (..., 3, 3) in the fixed frame: heading psi [rad], cant angle beta_c [rad], eq (5)."""
-    return secondary_frame(heading) @ cant_rotation(cant_angle)  # eq (5), rotation about i_r'
+    """[i_r j_r k_r] (..., 3, 3) in the fixed frame: heading psi [rad], cant angle beta_c [rad], eq (5):
+    secondary_frame(psi) @ cant_rotation(beta_c), multiplied out (the vehicle dynamics asks for it
+    at every evaluation)."""
+    heading, cant_angle = np.broadcast_arrays(np.asarray(heading, dtype=float), np.asarray(cant_angle, dtype=float))
+    cp, sp, cb, sb = np.cos(heading), np.sin(heading), np.cos(cant_angle), np.sin(cant_angle)
+    frame = np.zeros(heading.shape + (3, 3))
+    frame[..., 0, 0], frame[..., 0, 1], frame[..., 0, 2] = cp, -sp * cb, sp * sb
+    frame[..., 1, 0], frame[..., 1, 1], frame[..., 1, 2] = sp, cp * cb, -cp * sb
+    frame[..., 2, 1], frame[..., 2, 2] = sb, cb
+    return frame
 
 
 class Projector:

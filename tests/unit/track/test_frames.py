@@ -115,3 +115,13 @@ def test_projection_rejects_malformed_points():
         track.project(np.array([1.0, 2.0]))
     with pytest.raises(ValueError, match="points must be finite"):
         track.project(np.array([1.0, np.nan, 0.0]))
+
+
+def test_auxiliary_frame_is_the_heading_frame_times_the_cant_rotation_eq5():
+    # the multiplied-out frame is eq (5)'s product of eq (4) and eq (6)
+    from raildyn.track.frames import auxiliary_frame, cant_rotation, secondary_frame
+
+    rng = np.random.default_rng(2)
+    heading, cant = rng.uniform(-math.pi, math.pi, (4, 5)), rng.uniform(-0.2, 0.2, (4, 5))
+    np.testing.assert_allclose(auxiliary_frame(heading, cant), secondary_frame(heading) @ cant_rotation(cant), atol=1e-15)
+    np.testing.assert_allclose(auxiliary_frame(0.3, 0.0), secondary_frame(0.3), atol=1e-15)
