@@ -29,7 +29,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ContactError, OptionError
-from .pair import WheelRailPair
+from .pair import CURVATURE_WINDOW, WheelRailPair
+from .point_geometry import point_geometry
 
 SIDES = {"left": 1.0, "right": -1.0}
 #: [rad] largest |yaw| and |roll| a search accepts: ten times the paper's Table 1 range (pi/180),
@@ -324,26 +325,19 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     the principal curvatures, and orders each configuration's points by |y_r|. ``profiles``: the
     caller's (r, r') at the wheel points and (b, b') at the rail points, if it has them (the
     curvatures take the window means of r'' and b'', below)."""
-    if profiles is None:
-        r, dr, _ = pair.wheel_radius(wheel[:, 1])
-        b, db, _ = pair.rail_height(rail_xy[:, 1])
-    else:
-        r, dr, b, db = profiles
     # Hertz theory takes each surface's curvature constant over the contact patch; the profiles'
     # arcs join with jumps of curvature (UIC60's R80/R300 join: 12.6 to 3.3 1/m), where the
     # curvature at the point alone would make the Hertz constant K jump 15-fold as a contact
     # crosses the join. The lateral curvatures are therefore the means of r'' and b'' over
     # +-CURVATURE_WINDOW (pair.py) about the point, less than a tread patch's half-width (2-6 mm):
-    # the same as at the point inside an arc, continuous across a join.
-    ddr = pair.wheel_mean_second_derivative(wheel[:, 1])
-    ddb = pair.rail_mean_second_derivative(rail_xy[:, 1])
-    slope = np.sqrt(1.0 + db**2)
-    normal = columns(0.0, -db / slope, 1.0 / slope)  # eq (17)
-    wheel_slope = np.sqrt(1.0 + dr**2)
-    # convex towards the other body is positive: the wheel's meridian curvature is -r''/(1+r'^2)^1.5
-    # and its circumferential normal curvature cos(phi)/r, phi the normal's angle to the radius
-    wheel_curvature = columns(1.0 / (r * wheel_slope), -ddr / wheel_slope**3)
-    rail_curvature = columns(0.0, -ddb / slope**3)
+    # the same as at the point inside an arc, continuous across a join (point_geometry.py).
+    empty = np.zeros(0)
+    r, dr, b, db, normal, wheel_curvature, rail_curvature = point_geometry(
+        np.ascontiguousarray(wheel[:, 1]), np.ascontiguousarray(rail_xy[:, 1]), profiles is not None,
+        *((empty,) * 4 if profiles is None else (np.ascontiguousarray(value, dtype=float) for value in profiles)),
+        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
+        pair.rail_table.kernel_arrays("slope"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
+        pair.rail_domain)
     rail = columns(rail_xy[:, 0], rail_xy[:, 1], b)
     points = ContactPoints(
         config.size, np.asarray(index, dtype=int), wheel, rail, penetration, np.arctan(config.side * db), r, normal,

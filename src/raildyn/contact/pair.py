@@ -27,9 +27,9 @@ Speed: the contact search evaluates r and b millions of times, so :meth:`wheel_r
 :meth:`rail_height` read :class:`~raildyn.profiles.table.HermiteTable` tables built from the exact
 functions, which fall back to the exact evaluation wherever the table would lose accuracy;
 :meth:`wheel_radius_exact` and :meth:`rail_height_exact` are the exact functions themselves.
-:meth:`rail_surface` is b alone to 1 nm (lattice samples); :meth:`wheel_mean_second_derivative` and
-:meth:`rail_mean_second_derivative` are r'' and b'' averaged over +-CURVATURE_WINDOW, the
-curvatures of the Hertz contact (continuous across the joins of the profiles' sections).
+:meth:`rail_surface` is b alone to 1 nm (lattice samples). The tables' arrays also serve the
+compiled code (:meth:`~raildyn.profiles.table.HermiteTable.kernel_arrays`), which averages r'' and
+b'' over +-CURVATURE_WINDOW for the Hertz curvatures (contact/point_geometry.py).
 """
 
 from __future__ import annotations
@@ -99,10 +99,6 @@ class WheelRailPair:
         """r(y_w), r'(y_w), r''(y_w) [m, -, 1/m] of eq (9) from the table; NaN outside the wheel."""
         f, df, ddf = self.wheel_table(y_w, even=True)
         return self.nominal_radius + f, df, ddf
-
-    def wheel_mean_second_derivative(self, y_w) -> np.ndarray:
-        """The mean of r'' [1/m] over +-CURVATURE_WINDOW about points y_w [m] on the wheel."""
-        return _window_mean(self.wheel_table, y_w, self.wheel_domain)
 
     def wheel_radius_exact(self, y_w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """r(y_w), r'(y_w), r''(y_w) evaluated on the profile's sections."""
@@ -178,10 +174,6 @@ class WheelRailPair:
         """b(y_r) alone to within 1 nm (lattice samples of the gap); NaN outside the rail."""
         return self.rail_table.value(y_r, even=True)
 
-    def rail_mean_second_derivative(self, y_r) -> np.ndarray:
-        """The mean of b'' [1/m] over +-CURVATURE_WINDOW about points y_r [m] on the rail."""
-        return _window_mean(self.rail_table, y_r, self.rail_domain)
-
     def rail_slope(self, y_r) -> np.ndarray:
         """b'(y_r) alone (the inner loop of the contact search); NaN outside the rail."""
         return self.rail_table.slope(y_r, even=True)
@@ -231,17 +223,6 @@ class WheelRailPair:
             f"WheelRailPair(wheel={self.wheel_profile.name!r}, rail={self.rail_profile.name!r}, "
             f"laying_angle={self.laying_angle:.6g}, gauge={self.gauge} m)"
         )
-
-
-def _window_mean(table, y, domain):
-    """Mean of f'' over [y - w, y + w] (w = CURVATURE_WINDOW) cut to the profile's domain,
-    (f'(b) - f'(a)) / (b - a), of a left-side table mirrored about y = 0 (f'' is even), at points
-    y on the profile; ``domain`` the left side's range."""
-    u = np.abs(np.asarray(y, dtype=float))
-    ends = np.concatenate([np.maximum(u - CURVATURE_WINDOW, domain[0]), np.minimum(u + CURVATURE_WINDOW, domain[1])])
-    slopes = table.slope(ends)                                       # one table look-up for both ends
-    k = u.size
-    return (slopes[k:] - slopes[:k]) / (ends[k:] - ends[:k])
 
 
 def _mirrored(left, y):
