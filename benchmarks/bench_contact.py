@@ -63,10 +63,10 @@ def main() -> None:
             figures.append(f"{batched * 1e6:8.1f} {single * 1e6:8.0f} {dynamics * 1e6:8.0f}")
         print(f"{name:>8} {n:>6} " + "   ".join(figures))
     config8 = make_configuration(gy8, yaw8, roll8, gz8, "left")
-    diff = get_backend("DIFF")(pair)
-    seeds = diff.region_seeds(config8)
+    diff_backend = get_backend("DIFF")(pair)
+    seeds = diff_backend.region_seeds(config8)
     patches = best_time(lambda: [region_contacts(pair, config8, *seeds) for _ in range(10)], 5, time.perf_counter) / 10
-    both = best_time(lambda: [region_contacts(pair, config8, *diff.region_seeds(config8)) for _ in range(10)], 5, time.perf_counter) / 10
+    both = best_time(lambda: [region_contacts(pair, config8, *diff_backend.region_seeds(config8)) for _ in range(10)], 5, time.perf_counter) / 10
     print(f"contact patches (contact/patches.py) of the dynamics call's DIFF seeds: {patches * 1e6:.0f} us; "
           f"DIFF's seeds and the patches, as in the dynamics: {both * 1e6:.0f} us")
     alpha, beta, g = table_1_axes()

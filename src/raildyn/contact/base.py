@@ -31,6 +31,7 @@ import numpy as np
 from ..errors import ContactError, OptionError
 from .pair import CURVATURE_WINDOW, WheelRailPair
 from .point_geometry import point_geometry
+from .point_geometry import vertical_gaps as compiled_vertical_gaps
 
 SIDES = {"left": 1.0, "right": -1.0}
 #: [rad] largest |yaw| and |roll| a search accepts: ten times the paper's Table 1 range (pi/180),
@@ -260,11 +261,6 @@ def get_backend(method) -> type[ContactBackend]:
 
 
 # ----------------------------------------------------------------------------- shared geometry
-def wheel_point(x_w, y_w, r):
-    """p_w of eq (9): the wheel surface points (x_w, y_w, -sqrt(r^2 - x_w^2)) of arrays (k,), shape (k, 3)."""
-    return columns(x_w, y_w, -np.sqrt(r**2 - x_w**2))
-
-
 def columns(*values) -> np.ndarray:
     """The arrays (k,) and scalars ``values`` (at least one array) as the columns of one (k, m)
     array (np.stack's result on axis -1, without its per-call overhead)."""
@@ -284,8 +280,8 @@ def points_from_minima(pair: WheelRailPair, config: Configuration, index, x_w, y
     returned; with a vertical position only the overlapping ones are (eq 54).
     """
     index = np.asarray(index, dtype=int)
-    p_w, rail_xy, p_v, db = vertical_gaps(pair, config, index, x_w, y_w, rotation)
-    return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, db)
+    p_w, rail_xy, p_v, r, dr, b, db = _vertical_gaps(pair, config, index, x_w, y_w, rotation)
+    return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, db, (r, dr, b, db))
 
 
 def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, p_v, db, profiles=None) -> ContactPoints:
@@ -301,14 +297,18 @@ def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, r
 def vertical_gaps(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None):
     """At wheel points (x_w, y_w) of configurations ``index`` with Gz = 0: the wheel point p_w
     (k, 3), the rail point's (x_r, y_r) below it (k, 2, eq 35), the vertical gap p_v = D (k,)
-    of eq (52) and the rail slope b' (k,)."""
-    R = (config.rotation() if rotation is None else rotation)[index]
-    r = pair.wheel_radius(y_w)[0]
-    p_w = wheel_point(x_w, y_w, r)
-    p = np.einsum("kij,kj->ki", R, p_w)
-    p[:, 1] += config.lateral_displacement[index]
-    b, db, _ = pair.rail_height(p[:, 1])
-    return p_w, p[:, :2], p[:, 2] - b, db
+    of eq (52) and the rail slope b' (k,) (compiled: point_geometry.vertical_gaps)."""
+    p_w, rail_xy, gap, _, _, _, db = _vertical_gaps(pair, config, index, x_w, y_w, rotation)
+    return p_w, rail_xy, gap, db
+
+
+def _vertical_gaps(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None):
+    """:func:`vertical_gaps` with r, r' and b there too."""
+    R = (config.rotation() if rotation is None else rotation)[np.asarray(index, dtype=int)]
+    x_w, y_w = (np.ascontiguousarray(np.broadcast_to(value, np.shape(index)), dtype=float).ravel() for value in (x_w, y_w))
+    return compiled_vertical_gaps(np.ascontiguousarray(R), np.ascontiguousarray(config.lateral_displacement[index]),
+                                  x_w, y_w, pair.wheel_table.kernel_arrays(), pair.rail_table.kernel_arrays(),
+                                  pair.nominal_radius)
 
 
 def lowest_per_config(values, index, n) -> np.ndarray:

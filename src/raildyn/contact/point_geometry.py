@@ -1,4 +1,5 @@
-"""The profile quantities a contact point carries, compiled (numba): base.make_points' arithmetic.
+"""The profile quantities a contact point carries, compiled (numba): base.vertical_gaps' and
+base.make_points' arithmetic.
 
 At a wheel point y_w and the rail point y_r below it (eq 35): the radius r and slope r', the rail
 height b and slope b' (the profile tables, with their exact fallback), the rail normal of eq (17),
@@ -62,3 +63,26 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
         wheel_curvature[i, 1] = -ddr / wheel_slope_i**3
         rail_curvature[i, 1] = -ddb / slope**3
     return r, dr, b, db, normal, wheel_curvature, rail_curvature
+
+
+@njit(cache=True, nogil=True)
+def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
+    """At k wheel points (x_w, y_w) [m] of configurations with rotations R (k, 3, 3) and shifts Gy
+    (k,) [m], Gz = 0: the wheel point p_w (k, 3) of eq (9), the rail point's (x_r, y_r) (k, 2)
+    below it (eq 35), the vertical gap p_v = D (k,) of eq (52) and r, r', b, b' (k,) there (NaN
+    off the profiles)."""
+    k = x_w.size
+    p_w, rail_xy = np.empty((k, 3)), np.empty((k, 2))
+    gap, r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k), np.empty(k)
+    for i in range(k):
+        f, dr[i], _ = _at(wheel, y_w[i])
+        r[i] = r0 + f
+        p_w[i, 0], p_w[i, 1], p_w[i, 2] = x_w[i], y_w[i], -np.sqrt(r[i] ** 2 - x_w[i] ** 2)   # eq (9)
+        p = np.zeros(3)                                                                      # [R2] p_w
+        for row in range(3):
+            for column in range(3):
+                p[row] += R[i, row, column] * p_w[i, column]
+        rail_xy[i, 0], rail_xy[i, 1] = p[0], p[1] + gy[i]
+        b[i], db[i], _ = _at(rail, rail_xy[i, 1])
+        gap[i] = p[2] - b[i]
+    return p_w, rail_xy, gap, r, dr, b, db
