@@ -58,6 +58,18 @@ def chunks(n: int, size: int) -> list[slice]:
     return [slice(i, min(i + size, n)) for i in range(0, n, size)]
 
 
+def in_blocks(search, n: int) -> list:
+    """``search(chunk)`` of consecutive blocks of at most _CHUNK of n configurations, the blocks
+    shared by _THREADS threads when there are several (the compiled searches release the GIL)."""
+    blocks = chunks(n, _CHUNK)
+    if len(blocks) > 1 and _THREADS > 1:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(_THREADS) as pool:
+            return list(pool.map(search, blocks))
+    return [search(chunk) for chunk in blocks]
+
+
 def running_surface(pair, step: float) -> np.ndarray:
     """Grid of y_w [m] for the left wheel from the flange tip (max r) to the end of the tread."""
     lo, hi = pair.wheel_domain
@@ -198,15 +210,7 @@ class Diff(ScalarEquationBackend):
 
     def _all_minima(self, config: Configuration, R: np.ndarray):
         """:meth:`minima` of all configurations, in blocks shared by threads for a large batch."""
-        blocks = chunks(config.size, _CHUNK)
-        if len(blocks) > 1 and _THREADS > 1:
-            # the compiled search releases the GIL: blocks of configurations run on every core
-            from concurrent.futures import ThreadPoolExecutor
-
-            with ThreadPoolExecutor(_THREADS) as pool:
-                parts = list(pool.map(lambda chunk: self.minima(config, R, chunk), blocks))
-        else:
-            parts = [self.minima(config, R, chunk) for chunk in blocks]
+        parts = in_blocks(lambda chunk: self.minima(config, R, chunk), config.size)
         if len(parts) == 1:
             return parts[0]
         index = np.concatenate([p[0] for p in parts]) if parts else np.zeros(0, int)

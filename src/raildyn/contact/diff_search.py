@@ -308,7 +308,7 @@ def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_dom
         flagged = _refine(exact, rot, gy, a, b, fa, start, wheel, r0, rail, out) or flagged
         if not abs(out[10]) <= ROOT_TOLERANCE:                     # checks (1)-(4): F is NaN where not valid
             continue
-        if not _positive_hessian(rot, out[0], out[2], out[3], out[4], out[5], out[8], out[9]):   # (5), eq (38)
+        if not positive_hessian(rot, out[0], out[2], out[3], out[4], out[5], out[8], out[9]):   # (5), eq (38)
             continue
         found[count] = out
         count += 1
@@ -316,7 +316,7 @@ def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_dom
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _positive_hessian(rot, x, r, dr, ddr, Q, db, ddb):
+def positive_hessian(rot, x, r, dr, ddr, Q, db, ddb):
     """Whether the Hessian of D (eq 37) is positive definite at the wheel point (x, y): eq (38)."""
     r21, r22, r23, r33 = rot[3], rot[4], rot[5], rot[8]
     zx, zy = x / Q, -r * dr / Q

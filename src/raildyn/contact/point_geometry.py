@@ -17,7 +17,7 @@ from ..profiles.table import table_point, table_point_exact
 
 
 @njit(cache=True, nogil=True)
-def _at(table, y):
+def profile_at(table, y):
     """(f, f', f'') of a left-side table mirrored about 0 (pair.py's _mirrored) at y, with the
     exact fallback where the cell asks for it."""
     f, df, ddf, flagged = table_point(abs(y), table)
@@ -32,7 +32,7 @@ def _window_mean(slope_table, y, window, lo, hi):
     left-side table (f'' is even): (f'(b) - f'(a)) / (b - a)."""
     u = abs(y)
     a, b = max(u - window, lo), min(u + window, hi)
-    return (_at(slope_table, b)[1] - _at(slope_table, a)[1]) / (b - a)
+    return (profile_at(slope_table, b)[1] - profile_at(slope_table, a)[1]) / (b - a)
 
 
 @njit(cache=True, nogil=True)
@@ -51,9 +51,9 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
         if given:
             r[i], dr[i], b[i], db[i] = r_given[i], dr_given[i], b_given[i], db_given[i]
         else:
-            f, dr[i], _ = _at(wheel, wheel_y[i])
+            f, dr[i], _ = profile_at(wheel, wheel_y[i])
             r[i] = r0 + f
-            b[i], db[i], _ = _at(rail, rail_y[i])
+            b[i], db[i], _ = profile_at(rail, rail_y[i])
         ddr = _window_mean(wheel_slope, wheel_y[i], window, wheel_domain[0], wheel_domain[1])
         ddb = _window_mean(rail_slope, rail_y[i], window, rail_domain[0], rail_domain[1])
         slope = np.sqrt(1.0 + db[i] ** 2)
@@ -75,7 +75,7 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
     p_w, rail_xy = np.empty((k, 3)), np.empty((k, 2))
     gap, r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k), np.empty(k)
     for i in range(k):
-        f, dr[i], _ = _at(wheel, y_w[i])
+        f, dr[i], _ = profile_at(wheel, y_w[i])
         r[i] = r0 + f
         p_w[i, 0], p_w[i, 1], p_w[i, 2] = x_w[i], y_w[i], -np.sqrt(r[i] ** 2 - x_w[i] ** 2)   # eq (9)
         p = np.zeros(3)                                                                      # [R2] p_w
@@ -83,6 +83,6 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
             for column in range(3):
                 p[row] += R[i, row, column] * p_w[i, column]
         rail_xy[i, 0], rail_xy[i, 1] = p[0], p[1] + gy[i]
-        b[i], db[i], _ = _at(rail, rail_xy[i, 1])
+        b[i], db[i], _ = profile_at(rail, rail_xy[i, 1])
         gap[i] = p[2] - b[i]
     return p_w, rail_xy, gap, r, dr, b, db
