@@ -42,7 +42,6 @@ import os
 import numpy as np
 
 from . import diff_search
-from .diff_search import SAME_POINT
 from .base import Configuration, ContactBackend, ContactPoints, columns, points_from_gaps, points_from_minima, register
 
 #: bump when DIFF's results change (it keys the cached DIFF-derived data, contact/cache.py);
@@ -88,12 +87,6 @@ class _Rotation:
         self.r32, self.r33 = R[..., 2, 1], R[..., 2, 2]
         self.A1 = self.r21 * self.r32
         self.C1 = self.r22 * self.r33 - self.r23 * self.r32
-
-    def take(self, index) -> "_Rotation":
-        new = object.__new__(type(self))
-        for name, value in vars(self).items():
-            setattr(new, name, value[index])
-        return new
 
 
 class _Trace:
@@ -166,14 +159,6 @@ class ScalarEquationBackend(ContactBackend):
         self._radius_bounds = (float(np.min(r)) - h * slope_max, float(np.max(r)) + h * slope_max,
                                slope_max + h * float(np.max(np.abs(ddr))))
 
-    def grid_inputs(self, config: Configuration, R: np.ndarray, chunk: slice):
-        """The grid of y_w on the configuration's side with r and r' there, the rotations (k, 1, 3, 3)
-        and lateral displacements (k, 1) of the configurations in ``chunk``, and their indices."""
-        side = config.side
-        r, dr, _ = self._profile
-        return (side * self._grid, r, side * dr, R[chunk, None], config.lateral_displacement[chunk, None],
-                np.arange(config.size)[chunk])
-
 
 @register
 class Diff(ScalarEquationBackend):
@@ -233,13 +218,3 @@ class Diff(ScalarEquationBackend):
         for name, column in zip(diff_search.FIELDS, rows.T):
             setattr(t, name, np.ascontiguousarray(column))
         return index, _Rotation(R[index]), t
-
-    @staticmethod
-    def _unique(index, x, y) -> np.ndarray:
-        """Positions, ordered by (index, y), of the roots counting one found twice (a grid node
-        and a bracket, or two brackets) once."""
-        order = np.lexsort((y, index))
-        index, x, y = index[order], x[order], y[order]
-        repeat = np.zeros(index.shape, dtype=bool)
-        repeat[1:] = (index[1:] == index[:-1]) & (np.abs(y[1:] - y[:-1]) < SAME_POINT) & (np.abs(x[1:] - x[:-1]) < SAME_POINT)
-        return order[~repeat]

@@ -15,7 +15,7 @@ For each configuration:
 4. each bracket refined by Newton's method kept inside it (:func:`_refine`), from the inverse
    cubic interpolation of the four grid values around it (:func:`_inverse_cubic`);
 5. checks (1)-(5) of diff.py and the multiplicity: a valid traced root where |F| <= tolerance,
-   the Hessian of D positive definite (eq 38), two roots closer than _SAME_POINT counted once.
+   the Hessian of D positive definite (eq 38), two roots closer than SAME_POINT counted once.
 
 The profile tables are read by their polynomials (profiles/table.py's table_point). Where that
 meets a cell the table hands to the exact function, the configuration is searched again with
@@ -52,8 +52,9 @@ def _profile(exact, table, y):
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _traced_root(rot, r, dr):
-    """The root x of eq (46) with the sign of A1 and Q = sqrt(r^2 - x^2), and checks (1)-(3)
-    (diff.py's traced_root, for one point); also (r r', D1, den, sqrt P) for the derivatives."""
+    """The root x of eq (46) with the sign of A1 and Q = sqrt(r^2 - x^2) (diff.py's module
+    docstring), and checks (1)-(3): x real, Q real, eq (44) unsquared; also (r r', D1,
+    den = C1^2 + A1^2, sqrt of the discriminant) for the derivatives."""
     r21, r22, r23, r32, r33, A1, C1 = rot[3], rot[4], rot[5], rot[7], rot[8], rot[9], rot[10]
     rdr = r * dr
     D1 = r21 * r33 * rdr
@@ -172,8 +173,9 @@ def _inverse_cubic(F, y, j, j0, j1):
 @njit(cache=True, nogil=True, error_model="numpy")
 def _window(rot, gy, side, grid, bounds, rail_domain, grid_step):
     """The grid columns [j0, j1) whose rail point Y (eq 35) can lie on the side's rail: with
-    |r r'| <= m r, |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den (diff.py's window)
-    and |Y - (Gy + r22 y)| <= |r21| X + |r23| r_max."""
+    |r r'| <= m r, |x| <= X = (|A1| sqrt(den) + |C1 r21 r33| m) r_max / den and
+    |Y - (Gy + r22 y)| <= |r21| X + |r23| r_max (r_min, r_max and m the grid nodes' extremes
+    widened by a cell's mean-value change, ScalarEquationBackend); outside it F is NaN."""
     r_min, r_max, slope_max = bounds
     r21, r22, r23, r33, A1, C1 = rot[3], rot[4], rot[5], rot[8], rot[9], rot[10]
     den = C1 * C1 + A1 * A1
@@ -193,7 +195,7 @@ def _window(rot, gy, side, grid, bounds, rail_domain, grid_step):
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _join_brackets(exact, rot, gy, side, F, j0, j1, grid, centres, offsets, wheel, r0, rail_slope):
     """Brackets (a, b, F(a), start) (m, 4) of roots next to the profiles' joins that the grid can
-    miss (diff.py's _join_brackets, for one configuration): where r'' or b'' jumps, F bends
+    miss: where r'' or b'' jumps, F bends
     sharply, and a minimum of D beside the join and the maximum on its other side can fall into
     one grid cell. Such a hidden pair leaves a turning point in the grid values of F; where one
     lies within two cells of a join ``centres`` (the side's wheel coordinates), F is sampled at

@@ -104,7 +104,7 @@ def _exact(rot, den, gy, y, side, inverse, wheel, rail, r0, touching, gz):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _roots(values, j0, j1, y, rot, den, gy, side, inverse, wheel, rail, r0, touching, gz):
-    """The accepted roots (m, 9) of a grid function ``values`` on y[j0:j1] (dist.Dist._roots):
+    """The accepted roots (m, 9) of a grid function ``values`` on y[j0:j1] (dist.py's checks):
     rows (y, x, Q, slope, y_r, b(y_r), d2, h, r) of the exact states that pass checks (1)-(3),
     (27), the slope check, |residual| <= ROOT_TOLERANCE and a finite rail point."""
     found = [np.nan][:0]
@@ -150,7 +150,7 @@ def _roots(values, j0, j1, y, rot, den, gy, side, inverse, wheel, rail, r0, touc
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _curvature_ok(y, rail_y, gap, wheel, rail):
-    """Eq (33) at the offset gap p_n (dist.Dist._curvature_ok): k2_r + k2_w + p_n k2_r k2_w > 0."""
+    """Eq (33) at the offset gap p_n (dist.py's module docstring): k2_r + k2_w + p_n k2_r k2_w > 0."""
     _, dr, ddr = profile_at(wheel, y)
     _, db, ddb = profile_at(rail, rail_y)
     k_w = -ddr / (1.0 + dr * dr) ** 1.5

@@ -174,10 +174,6 @@ class WheelRailPair:
         """b(y_r) alone to within 1 nm (lattice samples of the gap); NaN outside the rail."""
         return self.rail_table.value(y_r, even=True)
 
-    def rail_slope(self, y_r) -> np.ndarray:
-        """b'(y_r) alone (the inner loop of the contact search); NaN outside the rail."""
-        return self.rail_table.slope(y_r, even=True)
-
     def rail_height_exact(self, y_r) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """b(y_r), b'(y_r), b''(y_r) by Newton inversion of the rotated head; NaN outside the rail."""
         return _mirrored(self._rail_left, y_r)

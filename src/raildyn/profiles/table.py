@@ -2,8 +2,10 @@
 
 The contact search evaluates r(y_w) and b(y_r) millions of times. :class:`HermiteTable` stores the
 exact (f, f', f'') of a function at nodes about ``step`` apart and joins them by quintic Hermite
-polynomials (C2 inside a section; error of order step^6 f^(6)); :meth:`HermiteTable.slope` gives
-f' alone, for the inner loop of DIFF, which needs nothing else.
+polynomials (C2 inside a section; error of order step^6 f^(6)). numpy callers evaluate it at
+arrays of points (:meth:`HermiteTable.__call__`, :meth:`HermiteTable.value`); compiled callers
+(the contact searches) read its packed arrays one point at a time (:func:`table_point`), with the
+exact fallback flags of the quantity they need (all three, f' alone for DIFF's grid, f alone).
 
 The nodes are laid out section by section: no cell straddles a join of the profile's sections,
 and the node on a join takes the one-sided values of the section it closes or opens, so jumps of
@@ -124,14 +126,9 @@ class HermiteTable:
                              [self._exact_value_cells, self._exact_slope_cells, self._exact_cells],
                              self._coefficients, self._key)
 
-    @property
-    def exact_share(self) -> float:
-        """Fraction of cells evaluated by the exact function."""
-        return float(np.mean(self._exact_cells))
-
     def _evaluate(self, x, kind: int, even: bool) -> list:
-        """The compiled evaluation of ``kind`` (_VALUE, _SLOPE or _ALL) at x (any shape), with the
-        exact function where the polynomial would miss it; ``even``: of f(|x|) (f' taken odd)."""
+        """The compiled evaluation of ``kind`` (_VALUE or _ALL) at x (any shape), with the exact
+        function where the polynomial would miss it; ``even``: of f(|x|) (f' taken odd)."""
         x = np.asarray(x, dtype=float)
         flat = np.ravel(x)
         out, exact = _table_kernel(flat, even, (self._packed, kind))
@@ -139,14 +136,9 @@ class HermiteTable:
             at = flat[exact]
             truth = self.exact(np.abs(at) if even else at)
             truth = (truth[0], truth[1] * (np.sign(at) if even else 1.0), truth[2])
-            for row, quantity in zip(out, (0,) if kind == _VALUE else (1,) if kind == _SLOPE else (0, 1, 2)):
+            for row, quantity in zip(out, (0,) if kind == _VALUE else (0, 1, 2)):
                 row[exact] = truth[quantity]
         return [row.reshape(x.shape) if x.ndim else row[0] for row in out]
-
-    def slope(self, x, even: bool = False) -> np.ndarray:
-        """f'(x) alone, cheaper than the full evaluation (exact fallback only where f' itself
-        would miss); NaN outside the table. ``even``: the slope of f(|x|)."""
-        return self._evaluate(x, _SLOPE, even)[0]
 
     def value(self, x, even: bool = False) -> np.ndarray:
         """f(x) alone to within _VALUE_TOLERANCE, for callers that sample f on a lattice: exact
@@ -162,11 +154,11 @@ class HermiteTable:
     def kernel_arrays(self, needs: str = "all") -> tuple:
         """What compiled callers read the table from (:func:`table_point`'s ``table``). ``needs``:
         "all" of (f, f', f''), or only the "slope" or the "value" (exact fallback only in the
-        cells where that one would miss, as :meth:`slope` and :meth:`value`)."""
+        cells where that one would miss, as in :meth:`value`)."""
         return self._packed, {"all": _ALL, "slope": _SLOPE, "value": _VALUE}[needs]
 
 
-#: what :func:`_table_kernel` evaluates: f alone, f' alone, or (f, f', f'')
+#: the quantities a caller needs (the packed flag rows): f alone, f' alone, or (f, f', f'')
 _VALUE, _SLOPE, _ALL = 0, 1, 2
 
 
@@ -234,9 +226,9 @@ def _exact_point(key: int, x: float) -> tuple[float, float, float]:
 
 @njit(cache=True, nogil=True)
 def _table_kernel(x, even, table):
-    """The table at the points x (n,): rows (f) or (f') or (f, f', f'') by its kind (NaN outside;
-    ``table`` from :meth:`HermiteTable.kernel_arrays`), and where the cell hands the point to the
-    exact function instead; ``even``: of f(|x|), f' odd."""
+    """The table at the points x (n,): rows (f) or (f, f', f'') by its kind, _VALUE or _ALL (NaN
+    outside; ``table`` from :meth:`HermiteTable.kernel_arrays`), and where the cell hands the
+    point to the exact function instead; ``even``: of f(|x|), f' odd."""
     kind = table[1]
     out = np.empty((3 if kind == _ALL else 1, x.size))
     exact = np.zeros(x.size, dtype=np.bool_)
@@ -247,7 +239,7 @@ def _table_kernel(x, even, table):
         if kind == _ALL:
             out[0, i], out[1, i], out[2, i] = f, sign * df, ddf
         else:
-            out[0, i] = f if kind == _VALUE else sign * df
+            out[0, i] = f
     return out, exact
 
 
