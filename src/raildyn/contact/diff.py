@@ -107,37 +107,6 @@ def _gap(rot: _Rotation, t: _Trace) -> np.ndarray:
     return rot.r32 * t.y - rot.r33 * t.Q - t.b
 
 
-def difference_derivatives(rot: _Rotation, t: _Trace) -> tuple[np.ndarray, ...]:
-    """First and second derivatives (D_x, D_y, D_xx, D_xy, D_yy) of D (eqs 36-37) at the points
-    of ``t`` (evaluated with r'')."""
-    r, dr, ddr, x, Q, db, ddb = t.r, t.dr, t.ddr, t.x, t.Q, t.db, t.ddb
-    # derivatives of p_w = (x, y, -Q): first (1, 0, x/Q), (0, 1, -r r'/Q); second only in z
-    zx, zy = x / Q, -r * dr / Q
-    zxx = r**2 / Q**3
-    zxy = -x * r * dr / Q**3
-    zyy = -(dr**2 + r * ddr) / Q + (r * dr) ** 2 / Q**3
-    r2x, r2y = rot.r21 + rot.r23 * zx, rot.r22 + rot.r23 * zy
-    D_x = rot.r33 * zx - db * r2x                              # eq (36), r31 = 0
-    D_y = rot.r32 + rot.r33 * zy - db * r2y
-    D_xx = rot.r33 * zxx - ddb * r2x**2 - db * rot.r23 * zxx   # eq (37)
-    D_xy = rot.r33 * zxy - ddb * r2x * r2y - db * rot.r23 * zxy
-    D_yy = rot.r33 * zyy - ddb * r2y**2 - db * rot.r23 * zyy
-    return D_x, D_y, D_xx, D_xy, D_yy
-
-
-def trace_at(pair, R: np.ndarray, gy, x, y) -> tuple[_Rotation, _Trace]:
-    """The rotation entries and the profile values (r, r', r'', Q, Y, b, b', b'') at arbitrary
-    wheel points (x, y) [m] of configurations with rotations R (k, 3, 3) and shifts gy (k,), for
-    :func:`difference_derivatives` (F, dF and valid are left unset)."""
-    rot, t = _Rotation(R), _Trace()
-    t.x, t.y = x, y
-    t.r, t.dr, t.ddr = pair.wheel_radius(y)
-    t.Q = np.sqrt(t.r**2 - x**2)
-    t.Y = gy + rot.r21 * x + rot.r22 * y - rot.r23 * t.Q            # eq (35)
-    t.b, t.db, t.ddb = pair.rail_height(t.Y)
-    return rot, t
-
-
 class ScalarEquationBackend(ContactBackend):
     """A method reduced to a scalar equation in y_w, bracketed on a grid over the running surface.
 

@@ -44,10 +44,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import OptionError
+from . import nn_polish
 from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register, vertical_gaps
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
-from .diff import difference_derivatives, trace_at
+from .diff import in_blocks
 from .network import Layout, evaluate_fast, single_precision
 from .pair import WheelRailPair
 
@@ -238,27 +239,26 @@ class NeuralNetwork(ContactBackend):
 
     def polish(self, config: Configuration, R: np.ndarray, index, x, y):
         """Newton steps on (D_x, D_y) = 0 (eq 36) from the network's wheel points (x, y) [m] of
-        configurations ``index``. Where they do not reach a better point, they are retried from
-        the network point moved by +-_RESTART_OFFSET in y_w (a point the network put between two
-        branches of a discontinuity). A polished point replaces the network's only if the
-        Hessian is positive definite there (eq 38), its gradient is smaller than at the network's
-        point, it is within _MAX_NEWTON_STEP of it and no other point of its configuration went
-        to the same minimum; of the starts, the one ending with the smallest gradient wins."""
-        best_x, best_y = x.copy(), y.copy()
-        start = best = None
-        for offset in (0.0, -_RESTART_OFFSET, _RESTART_OFFSET):
-            retry = np.arange(index.size) if start is None else np.nonzero((best >= start) & np.isfinite(start))[0]
-            if retry.size == 0:
-                break
-            x1, y1 = x[retry], y[retry] + offset
-            for step in range(self.settings["newton_steps"] + 1):
-                x1, y1, minimum, gradient = self.newton_step(config, R, index[retry], x1, y1,
-                                                             final=step == self.settings["newton_steps"])
-                if start is None:
-                    start, best = gradient, gradient.copy()          # at the network's own points
-            better = minimum & (gradient < best[retry]) & (np.hypot(x1 - x[retry], y1 - y[retry]) < _MAX_NEWTON_STEP)
-            chosen = retry[better]
-            best_x[chosen], best_y[chosen], best[chosen] = x1[better], y1[better], gradient[better]
+        configurations ``index`` (compiled: nn_polish.py). Where they do not reach a better
+        point, they are retried from the network point moved by +-_RESTART_OFFSET in y_w (a point
+        the network put between two branches of a discontinuity). A polished point replaces the
+        network's only if the Hessian is positive definite there (eq 38), its gradient is smaller
+        than at the network's point, it is within _MAX_NEWTON_STEP of it and no other point of
+        its configuration went to the same minimum; of the starts, the one ending with the
+        smallest gradient wins."""
+        pair = self.pair
+        rotations, shifts = np.ascontiguousarray(R[index]), np.ascontiguousarray(config.lateral_displacement[index])
+        x, y = np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float)
+        offsets = np.array([0.0, -_RESTART_OFFSET, _RESTART_OFFSET])
+        # the rail's b' exactly, its b'' (the Newton step and eq 38 only) from the polynomial also
+        # in the cells where it misses by more than 1e-4 (the gauge face: 0.35 % at worst): a call
+        # into the exact function costs more than a whole polish
+        wheel, rail = pair.wheel_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope")
+        parts = in_blocks(lambda block: nn_polish.polish(rotations[block], shifts[block], x[block], y[block],
+                                                         self.settings["newton_steps"], offsets, _MAX_NEWTON_STEP,
+                                                         wheel, rail, pair.nominal_radius), index.size)
+        best_x = np.concatenate([part[0] for part in parts]) if parts else x.copy()
+        best_y = np.concatenate([part[1] for part in parts]) if parts else y.copy()
         order = np.lexsort((best_y, index))
         twin = np.zeros(index.size, dtype=bool)
         same = ((np.diff(index[order]) == 0) & (np.abs(np.diff(best_y[order])) < 1e-7)
@@ -266,21 +266,3 @@ class NeuralNetwork(ContactBackend):
         twin[order[1:]] |= same
         twin[order[:-1]] |= same
         return np.where(twin, x, best_x), np.where(twin, y, best_y)
-
-    def newton_step(self, config: Configuration, R: np.ndarray, index, x, y, final: bool = False):
-        """One Newton step on (D_x, D_y) = 0 (eq 36) from wheel points (x, y) [m] of configurations
-        ``index``, taken where the Hessian is positive definite (eq 38) and the step is shorter
-        than _MAX_NEWTON_STEP (none if ``final``). Returns the new points, and at the old ones
-        whether the Hessian is positive definite and |grad D|."""
-        D_x, D_y, D_xx, D_xy, D_yy = difference_derivatives(*trace_at(self.pair, R[index], config.lateral_displacement[index], x, y))
-        det = D_xx * D_yy - D_xy**2
-        minimum = (D_xx > 0) & (det > 0)
-        gradient = np.hypot(D_x, D_y)
-        gradient = np.where(np.isfinite(gradient), gradient, np.inf)
-        if final:
-            return x, y, minimum, gradient
-        with np.errstate(divide="ignore", invalid="ignore"):
-            dx = -(D_yy * D_x - D_xy * D_y) / det
-            dy = -(D_xx * D_y - D_xy * D_x) / det
-        take = minimum & (np.hypot(dx, dy) < _MAX_NEWTON_STEP)
-        return np.where(take, x + dx, x), np.where(take, y + dy, y), minimum, gradient
