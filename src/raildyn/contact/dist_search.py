@@ -107,7 +107,7 @@ def _roots(values, j0, j1, y, rot, den, gy, side, inverse, wheel, rail, r0, touc
     """The accepted roots (m, 9) of a grid function ``values`` on y[j0:j1] (dist.py's checks):
     rows (y, x, Q, slope, y_r, b(y_r), d2, h, r) of the exact states that pass checks (1)-(3),
     (27), the slope check, |residual| <= ROOT_TOLERANCE and a finite rail point."""
-    found = [np.nan][:0]
+    found = []
     for j in range(j0, j1):
         if j + 1 < j1 and np.sign(values[j]) * np.sign(values[j + 1]) < 0.0:
             a, b = y[j], y[j + 1]
