@@ -45,7 +45,8 @@ import numpy as np
 
 from ..errors import OptionError
 from . import nn_polish
-from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register, vertical_gaps
+from .base import (Configuration, ContactBackend, ContactPoints, backend_for, overlapping_minima, points_from_minima,
+                   register, vertical_gaps)
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
 from .diff import in_blocks
@@ -201,6 +202,39 @@ class NeuralNetwork(ContactBackend):
         return np.abs(yaw), side * config.roll, side * config.lateral_displacement, sx, side
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
+        index, x, y, R, fallback = self._network_minima(config)
+        points = points_from_minima(self.pair, config, index, x, y, R)
+        if fallback.size == 0:
+            return points
+        gz = None if config.vertical_position is None else config.vertical_position[fallback]
+        side = "left" if config.side > 0 else "right"
+        exact = backend_for("DIFF", self.pair).find(config.lateral_displacement[fallback], config.yaw[fallback],
+                                                    config.roll[fallback], gz, side)
+        exact.config = fallback[exact.config]
+        exact.n_configurations = config.size
+        exact.fallback[:] = True
+        return ContactPoints.concatenate([points, exact], config.size)
+
+    def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where NN falls
+        back to it, without assembling their contact points (the patches do that for the regions'
+        own humps)."""
+        self.calls += 1
+        self.configurations += config.size
+        index, x, y, R, fallback = self._network_minima(config)
+        index, y = overlapping_minima(self.pair, config, index, x, y, R)
+        if fallback.size:
+            part = Configuration(config.lateral_displacement[fallback], config.yaw[fallback], config.roll[fallback],
+                                 config.vertical_position[fallback], config.side)
+            exact_index, exact_y = backend_for("DIFF", self.pair).region_seeds(part)
+            index, y = np.concatenate([index, fallback[exact_index]]), np.concatenate([y, exact_y])
+        order = np.lexsort((y, index))
+        return index[order], y[order]
+
+    def _network_minima(self, config: Configuration):
+        """The networks' (polished) minima (x_w, y_w) [m] of the configurations they answer, with
+        their configuration indices and the rotations; and the configurations they do not answer
+        (outside the trained ranges, a count without a network, or a point off the profiles)."""
         yaw, roll, gy, sx, sy = self.left_inputs(config)
         inside = self.model.inside(yaw, roll, gy)
         counts = np.zeros(config.size, dtype=int)
@@ -223,19 +257,8 @@ class NeuralNetwork(ContactBackend):
             off = ~np.isfinite(vertical_gaps(self.pair, config, index, x, y, R)[2])
         unusable = ~inside | ~np.isin(counts, list(self.model.networks))
         unusable[index[off]] = True
-        fallback = np.nonzero(unusable)[0]
         kept = ~unusable[index]
-        points = points_from_minima(self.pair, config, index[kept], x[kept], y[kept], R)
-        if fallback.size == 0:
-            return points
-        gz = None if config.vertical_position is None else config.vertical_position[fallback]
-        side = "left" if config.side > 0 else "right"
-        exact = backend_for("DIFF", self.pair).find(config.lateral_displacement[fallback], config.yaw[fallback],
-                                                    config.roll[fallback], gz, side)
-        exact.config = fallback[exact.config]
-        exact.n_configurations = config.size
-        exact.fallback[:] = True
-        return ContactPoints.concatenate([points, exact], config.size)
+        return index[kept], x[kept], y[kept], R, np.nonzero(unusable)[0]
 
     def polish(self, config: Configuration, R: np.ndarray, index, x, y):
         """Newton steps on (D_x, D_y) = 0 (eq 36) from the network's wheel points (x, y) [m] of

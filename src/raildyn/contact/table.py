@@ -51,7 +51,8 @@ import sys
 
 import numpy as np
 
-from .base import Configuration, ContactBackend, ContactPoints, backend_for, points_from_minima, register, vertical_gaps
+from .base import (Configuration, ContactBackend, ContactPoints, backend_for, overlapping_minima, points_from_minima,
+                   register, vertical_gaps)
 from .cache import cached_arrays
 from .diff import chunks
 from .grid import check_lengths
@@ -236,6 +237,37 @@ class Table(ContactBackend):
 
     # ------------------------------------------------------------------ lookup
     def _find_impl(self, config: Configuration) -> ContactPoints:
+        index, x_w, y_w, transition, outside = self._lookup(config)
+        parts = [points_from_minima(self.pair, config, index, x_w, y_w)] if index.size else []
+        for subset, marked in ((transition, False), (outside, True)):
+            if subset.size:
+                parts.append(self._by_diff(config, subset, marked))
+        if len(parts) == 1:
+            return parts[0]
+        if not parts:
+            return points_from_minima(self.pair, config, np.zeros(0, int), np.zeros(0), np.zeros(0))
+        return ContactPoints.concatenate(parts, config.size)
+
+    def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where the table
+        hands a configuration to it, without assembling their contact points."""
+        self.calls += 1
+        self.configurations += config.size
+        index, x_w, y_w, transition, outside = self._lookup(config)
+        index, y_w = overlapping_minima(self.pair, config, index, x_w, y_w)
+        for subset in (transition, outside):
+            if subset.size:
+                part = Configuration(config.lateral_displacement[subset], config.yaw[subset], config.roll[subset],
+                                     config.vertical_position[subset], config.side)
+                exact_index, exact_y = self.diff.region_seeds(part)
+                index, y_w = np.concatenate([index, subset[exact_index]]), np.concatenate([y_w, exact_y])
+        order = np.lexsort((y_w, index))
+        return index[order], y_w[order]
+
+    def _lookup(self, config: Configuration):
+        """The interpolated minima (configuration indices, x_w, y_w [m]) of the configurations in
+        interpolated cells, and the configurations the table hands to DIFF: in transition cells,
+        and outside its range (marked as a fall-back). Counts them."""
         side = config.side
         gy, yaw, roll = side * config.lateral_displacement, np.abs(config.yaw), side * config.roll
         inside = self.lateral.inside(gy) & self.yaw.inside(yaw) & self.roll.inside(roll)
@@ -243,29 +275,20 @@ class Table(ContactBackend):
         j, p = self.yaw.locate(yaw)
         k, q = self.roll.locate(roll)
         uniform = inside & self._uniform[i, j, k]
-        parts = []
         chosen = np.nonzero(uniform)[0]
+        index, x_w, y_w = np.zeros(0, int), np.zeros(0), np.zeros(0)
         if chosen.size:
             values, count = self._interpolated_minima(i[chosen], t[chosen], j[chosen], p[chosen], k[chosen], q[chosen])
             row, slot = np.nonzero(np.arange(self.width) < count[:, None])
             # back from the stored half (alpha >= 0, left wheel) by the symmetries of section 3.1.1
             sign_x = side * np.where(config.yaw[chosen] < 0.0, -1.0, 1.0)
-            x_w = values[row, slot, 0] * sign_x[row]
-            y_w = values[row, slot, 1] * side
-            parts.append(points_from_minima(self.pair, config, chosen[row], x_w, y_w))
+            index, x_w, y_w = chosen[row], values[row, slot, 0] * sign_x[row], values[row, slot, 1] * side
         transition = np.nonzero(inside & ~uniform)[0]
         outside = np.nonzero(~inside)[0]
-        for subset, marked in ((transition, False), (outside, True)):
-            if subset.size:
-                parts.append(self._by_diff(config, subset, marked))
         self.interpolated_configurations += chosen.size
         self.exact_configurations += transition.size
         self.fallback_configurations += outside.size
-        if len(parts) == 1:
-            return parts[0]
-        if not parts:
-            return points_from_minima(self.pair, config, np.zeros(0, int), np.zeros(0), np.zeros(0))
-        return ContactPoints.concatenate(parts, config.size)
+        return index, x_w, y_w, transition, outside
 
     def _interpolated_minima(self, i, t, j, p, k, q) -> tuple[np.ndarray, np.ndarray]:
         """The interpolated (x_w, y_w) (m, width, 2) [m] of the stored half (left wheel, alpha >= 0)

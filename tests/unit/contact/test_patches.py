@@ -119,19 +119,26 @@ def dist_seeds(points):
     return points.config, points.wheel[:, 1]
 
 
+@pytest.mark.parametrize("method", ["DIFF", "TABLE", "NN"])
 @pytest.mark.parametrize("side", ["left", "right"])
-def test_diffs_region_seeds_are_its_overlapping_points(side):
-    # DIFF's seeds skip assembling the contact points: they must be exactly the points find()
-    # returns for pressed configurations (eq 54: the minima with penetration >= 0)
+def test_region_seeds_are_the_methods_overlapping_points(method, side):
+    # the seeds skip assembling the contact points: they must be exactly the points find()
+    # returns for pressed configurations (eq 54: the minima with penetration >= 0), including
+    # those a method hands to DIFF (TABLE's transition cells, NN's fall-backs: |gy| up to 14 mm)
     rng = np.random.default_rng(5)
     n = 2000
-    gy = rng.uniform(-9 * MM, 9 * MM, n)
+    gy = rng.uniform(-14 * MM, 14 * MM, n)
     yaw, roll = rng.uniform(-10e-3, 10e-3, n), rng.uniform(-3e-3, 3e-3, n)
     diff = get_backend("DIFF")(PAIR)
     gz = pressed(diff, gy, yaw, roll, rng.uniform(-50e-6, 150e-6, n), side)
     config = make_configuration(gy, yaw, roll, gz, side)
-    points = diff.find_configurations(config)
-    index, y_w = diff.region_seeds(config)
+    # a small table (its cache is quick to build on a fresh machine); outside it TABLE hands the
+    # configurations to DIFF as well
+    options = {"lateral_range": 8 * MM, "lateral_step": 0.1 * MM, "yaw_range": 0.004, "yaw_step": 0.001,
+               "roll_range": 0.002, "roll_step": 0.0005} if method == "TABLE" else {}
+    backend = get_backend(method)(PAIR, **options)
+    points = backend.find_configurations(config)
+    index, y_w = backend.region_seeds(config)
     order = np.lexsort((points.wheel[:, 1], points.config))
     assert 0 < index.size < 3 * n
     np.testing.assert_array_equal(index, points.config[order])
