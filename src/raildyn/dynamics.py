@@ -265,8 +265,7 @@ class VehicleModel:
         """Frames, attitudes, centre-of-mass positions and velocities, angular velocities (world)."""
         a = self.a
         s = self.start + self.speed * t + a.x + q[:, 0]
-        origin, frame = self.track.frame(s)
-        kappa, cant_rate = self.track.curvature(s), self.track.cant_rate(s)
+        origin, frame, kappa, cant_rate = self.track.frame_state(s)
         i_r, k_f = frame[:, :, 0], np.array([0.0, 0.0, 1.0])
         ds = self.speed + v[:, 0]
         omega_frame = ds[:, None] * (kappa[:, None] * k_f + cant_rate[:, None] * i_r)

@@ -230,6 +230,14 @@ class Alignment:
         index, _ = self.piece(s)
         return self.roll_slope[index]
 
+    def state(self, s) -> tuple[np.ndarray, ...]:
+        """(Gamma(s) in the plane (..., 2) [m], heading [rad], curvature [1/m], cant angle [rad],
+        its rate [rad/m]) in one pass (the vehicle dynamics asks for all of them every evaluation)."""
+        index, u = self.piece(s)
+        kappa = self.kappa0[index] + self.kappa_slope[index] * u
+        roll = self.roll0[index] + self.roll_slope[index] * u
+        return self._planar_position(index, u), self._heading(index, u), kappa, roll, self.roll_slope[index]
+
     def planar(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Gamma(s) in the plane (..., 2) [m], heading [rad], curvature [1/m]) in one pass."""
         index, u = self.piece(s)

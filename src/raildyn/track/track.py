@@ -144,7 +144,14 @@ class Track:
         i_r is the tangent, j_r points to the left of the direction of travel within the (canted)
         track plane and k_r is normal to it, upwards.
         """
-        return self.position(s), auxiliary_frame(self.heading(s), self.cant(s))
+        return self.frame_state(s)[:2]
+
+    def frame_state(self, s) -> tuple[np.ndarray, ...]:
+        """(origin, rotation) of :meth:`frame`, the curvature kappa [1/m] and the cant rate
+        dbeta_c/ds [rad/m] at s, in one pass over the alignment."""
+        xy, heading, kappa, cant, cant_rate = self.alignment.state(s)
+        origin = np.concatenate([xy, np.zeros(xy.shape[:-1] + (1,))], axis=-1)
+        return origin, auxiliary_frame(heading, cant), kappa, cant_rate
 
     def to_fixed(self, s, lateral=0.0, vertical=0.0) -> np.ndarray:
         """Fixed-frame point (..., 3) [m] at ``lateral`` [m] along j_r and ``vertical`` [m] along k_r from Gamma(s)."""

@@ -125,3 +125,17 @@ def test_auxiliary_frame_is_the_heading_frame_times_the_cant_rotation_eq5():
     heading, cant = rng.uniform(-math.pi, math.pi, (4, 5)), rng.uniform(-0.2, 0.2, (4, 5))
     np.testing.assert_allclose(auxiliary_frame(heading, cant), secondary_frame(heading) @ cant_rotation(cant), atol=1e-15)
     np.testing.assert_allclose(auxiliary_frame(0.3, 0.0), secondary_frame(0.3), atol=1e-15)
+
+
+def test_frame_state_is_the_frame_the_curvature_and_the_cant_rate():
+    # one pass over the alignment gives what the separate evaluations give, clothoids included
+    track = canted_track()
+    s = np.linspace(-5.0, track.length + 5.0, 401)
+    origin, rotation, kappa, cant_rate = track.frame_state(s)
+    xy = track.alignment.planar(s)[0]
+    np.testing.assert_allclose(origin[:, :2], xy, atol=1e-12)
+    from raildyn.track.frames import auxiliary_frame
+
+    np.testing.assert_allclose(rotation, auxiliary_frame(track.heading(s), track.cant(s)), atol=1e-15)
+    np.testing.assert_allclose(kappa, track.curvature(s), atol=1e-15)
+    np.testing.assert_allclose(cant_rate, track.cant_rate(s), atol=1e-15)
