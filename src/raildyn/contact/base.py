@@ -294,6 +294,22 @@ def overlapping_minima(pair: WheelRailPair, config: Configuration, index, x_w, y
     return index[keep], np.asarray(y_w, dtype=float)[keep]
 
 
+def with_diff_seeds(pair: WheelRailPair, config: Configuration, index, y_w, *subsets):
+    """Region seeds (configuration indices, y_w [m]) joined by DIFF's seeds of the configurations
+    ``subsets`` (index arrays: those a method hands to DIFF), ordered by configuration and y_w."""
+    parts_index, parts_y = [np.asarray(index, dtype=int)], [np.asarray(y_w, dtype=float)]
+    for subset in subsets:
+        if subset.size:
+            part = Configuration(config.lateral_displacement[subset], config.yaw[subset], config.roll[subset],
+                                 config.vertical_position[subset], config.side)
+            exact_index, exact_y = backend_for("DIFF", pair).region_seeds(part)
+            parts_index.append(subset[exact_index])
+            parts_y.append(exact_y)
+    index, y_w = np.concatenate(parts_index), np.concatenate(parts_y)
+    order = np.lexsort((y_w, index))
+    return index[order], y_w[order]
+
+
 def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, p_v, db, profiles=None) -> ContactPoints:
     """The contact points of :func:`points_from_minima` from the wheel points (k, 3), the rail
     points' (x_r, y_r) (k, 2), the vertical gaps p_v = D with Gz = 0 (k,) and the rail slopes b'

@@ -46,7 +46,7 @@ import numpy as np
 from ..errors import OptionError
 from . import nn_polish
 from .base import (Configuration, ContactBackend, ContactPoints, backend_for, overlapping_minima, points_from_minima,
-                   register, vertical_gaps)
+                   register, vertical_gaps, with_diff_seeds)
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
 from .diff import in_blocks
@@ -222,14 +222,7 @@ class NeuralNetwork(ContactBackend):
         self.calls += 1
         self.configurations += config.size
         index, x, y, R, fallback = self._network_minima(config)
-        index, y = overlapping_minima(self.pair, config, index, x, y, R)
-        if fallback.size:
-            part = Configuration(config.lateral_displacement[fallback], config.yaw[fallback], config.roll[fallback],
-                                 config.vertical_position[fallback], config.side)
-            exact_index, exact_y = backend_for("DIFF", self.pair).region_seeds(part)
-            index, y = np.concatenate([index, fallback[exact_index]]), np.concatenate([y, exact_y])
-        order = np.lexsort((y, index))
-        return index[order], y[order]
+        return with_diff_seeds(self.pair, config, *overlapping_minima(self.pair, config, index, x, y, R), fallback)
 
     def _network_minima(self, config: Configuration):
         """The networks' (polished) minima (x_w, y_w) [m] of the configurations they answer, with

@@ -52,7 +52,7 @@ import sys
 import numpy as np
 
 from .base import (Configuration, ContactBackend, ContactPoints, backend_for, overlapping_minima, points_from_minima,
-                   register, vertical_gaps)
+                   register, vertical_gaps, with_diff_seeds)
 from .cache import cached_arrays
 from .diff import chunks
 from .grid import check_lengths
@@ -254,15 +254,8 @@ class Table(ContactBackend):
         self.calls += 1
         self.configurations += config.size
         index, x_w, y_w, transition, outside = self._lookup(config)
-        index, y_w = overlapping_minima(self.pair, config, index, x_w, y_w)
-        for subset in (transition, outside):
-            if subset.size:
-                part = Configuration(config.lateral_displacement[subset], config.yaw[subset], config.roll[subset],
-                                     config.vertical_position[subset], config.side)
-                exact_index, exact_y = self.diff.region_seeds(part)
-                index, y_w = np.concatenate([index, subset[exact_index]]), np.concatenate([y_w, exact_y])
-        order = np.lexsort((y_w, index))
-        return index[order], y_w[order]
+        return with_diff_seeds(self.pair, config, *overlapping_minima(self.pair, config, index, x_w, y_w), transition,
+                               outside)
 
     def _lookup(self, config: Configuration):
         """The interpolated minima (configuration indices, x_w, y_w [m]) of the configurations in
