@@ -54,37 +54,52 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from numba import njit
+
 from .contact import backend_for
 from .contact.base import make_configuration
+from .contact.creep import KALKER_TABLES, get_creep_model, reference_speed
+from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, contact_modulus
 from .contact.patches import region_contacts
-from .contact.creep import get_creep_model, reference_speed
-from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, hertz_geometry, hertz_loaded, normal_force, relative_curvatures
 from .errors import ContactError, OptionError
-from .spin_balance import creep_forces
+from .kinematics import body_kinematics, cross3
+from .track.alignment import _GAUSS_NODES, _GAUSS_WEIGHTS
 from .vehicle.elements import suspension_forces
+from .wheel_rail import STATUS as WHEEL_RAIL_STATUS
+from .wheel_rail import wheel_rail_forces
 
 GRAVITY = 9.81  # [m/s^2]
-_E_Y = np.array([0.0, 1.0, 0.0])
-_MIN_CURVATURE = 1e-3  # [1/m] floor of the relative lateral curvature B (conformal contact)
 
 
-def cross(a, b) -> np.ndarray:
-    """a x b over the last axis (np.cross is slow for the many small arrays of the right-hand side)."""
-    a, b = np.asarray(a), np.asarray(b)
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape), dtype=np.result_type(a, b))
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
-
-
-def small_rotation(roll, pitch, yaw) -> np.ndarray:
-    """Rz(yaw) Ry(pitch) Rx(roll), shape (..., 3, 3)."""
-    cr, sr, cp, sp, cy, sy = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
-    out = np.empty(np.shape(cr) + (3, 3))
-    out[..., 0, 0], out[..., 0, 1], out[..., 0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
-    out[..., 1, 0], out[..., 1, 1], out[..., 1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
-    out[..., 2, 0], out[..., 2, 1], out[..., 2, 2] = -sp, cp * sr, cp * cr
+@njit(cache=True, nogil=True)
+def equations_of_motion(v, locked, mass, inertia, wheelsets, frame, kappa, omega_frame, omega, axle, spin_speed, force,
+                        moment, speed, dynamic_spin):
+    """d(state)/dt (module docstring's equations) of n bodies with velocities v (n, 6), the
+    degrees of freedom ``locked`` (n, 6) held at 0, masses (n,) [kg], principal inertias (n, 3)
+    [kg m^2], the wheelsets' body indices (w,), the kinematics (kinematics.body_kinematics: frames,
+    curvatures, the frames' and the bodies' angular velocities, the axles and spin speeds) and
+    the forces and moments on the bodies without gravity (n, 3) [N, N m] (fixed frame), at
+    ``speed`` [m/s]; with ``dynamic_spin`` the wheelsets' spin accelerations follow."""
+    n, w = v.shape[0], wheelsets.size
+    moment = moment.copy()
+    for j in range(w):
+        spin_momentum = inertia[wheelsets[j], 1] * spin_speed[j] * axle[j]
+        moment[wheelsets[j]] -= cross3(omega[wheelsets[j]], spin_momentum)   # gyroscopic moment of the spinning axle
+    out = np.zeros(12 * n + (w if dynamic_spin else 0))
+    for i in range(n):
+        F = frame[i]
+        # frame acceleration: V^2 kappa towards the curve centre, horizontal (k_f x i_r)
+        centripetal = speed**2 * kappa[i] * np.array([-F[1, 0], F[0, 0], 0.0])
+        specific = force[i] / mass[i] - centripetal
+        specific[2] -= GRAVITY
+        linear, angular, frame_rate = F.T @ specific, F.T @ moment[i], F.T @ omega_frame[i]
+        for d in range(6):
+            if not locked[i, d]:
+                out[6 * i + d] = v[i, d] - (frame_rate[d - 3] if d >= 3 else 0.0)   # relative = absolute - frame's
+                out[6 * n + 6 * i + d] = linear[d] if d < 3 else angular[d - 3] / inertia[i, d - 3]
+    if dynamic_spin:
+        for j in range(w):
+            out[12 * n + j] = axle[j] @ moment[wheelsets[j]] / inertia[wheelsets[j], 1]
     return out
 
 
@@ -215,6 +230,9 @@ class VehicleModel:
         self.backend = backend_for(wheel_rail.contact_method, wheel_rail.pair)
         self.creep = get_creep_model(wheel_rail.creep_model)
         self.shear_modulus = wheel_rail.youngs_modulus / (2 * (1 + wheel_rail.poisson))
+        self.contact_modulus = float(contact_modulus(wheel_rail.youngs_modulus, wheel_rail.poisson))
+        #: [rad/s] the largest quasi-static spin perturbation of each wheelset
+        self._slip_limit = _SPIN_SLIP_LIMIT * self.speed / assembly.radius
         n = assembly.size
         self.is_wheelset = np.zeros(n, dtype=bool)
         self.is_wheelset[assembly.wheelsets] = True
@@ -261,26 +279,14 @@ class VehicleModel:
         return self.speed * t
 
     # ------------------------------------------------------------------ kinematics
-    def kinematics(self, t, q, v, spin):
-        """Frames, attitudes, centre-of-mass positions and velocities, angular velocities (world)."""
-        a = self.a
-        s = self.start + self.speed * t + a.x + q[:, 0]
-        origin, frame, kappa, cant_rate = self.track.frame_state(s)
-        i_r, k_f = frame[:, :, 0], np.array([0.0, 0.0, 1.0])
-        ds = self.speed + v[:, 0]
-        omega_frame = ds[:, None] * (kappa[:, None] * k_f + cant_rate[:, None] * i_r)
-        local = np.stack([np.zeros(a.size), q[:, 1], a.height + q[:, 2]], -1)
-        arm = np.einsum("nij,nj->ni", frame, local)
-        position = origin + arm
-        velocity = ds[:, None] * i_r + cross(omega_frame, arm) + np.einsum("nij,nj->ni", frame, np.column_stack([np.zeros(a.size), v[:, 1:3]]))
-        attitude = frame @ small_rotation(q[:, 3], q[:, 4], q[:, 5])
-        omega = np.einsum("nij,nj->ni", frame, v[:, 3:6])  # absolute, from its frame-axes components
-        axle = attitude[self.a.wheelsets] @ _E_Y
-        spin_speed = self.speed / a.radius + (spin if self.spin_states else 0.0)
-        omega_total = omega.copy()
-        omega_total[a.wheelsets] += spin_speed[:, None] * axle
-        return dict(s=s, frame=frame, kappa=kappa, omega_frame=omega_frame, position=position, velocity=velocity, attitude=attitude,
-                    omega=omega, omega_total=omega_total, axle=axle, spin_speed=spin_speed)
+    def kinematics(self, t, q, v, spin) -> dict:
+        """Frames, attitudes, centre-of-mass positions and velocities, angular velocities (fixed
+        frame; kinematics.body_kinematics)."""
+        a, alignment = self.a, self.track.alignment
+        values = body_kinematics(t, q, v, np.asarray(spin, dtype=float), self.start, self.speed, a.x, a.height,
+                                 a.wheelsets, a.radius, alignment.joins, alignment.pieces, _GAUSS_NODES, _GAUSS_WEIGHTS)
+        return dict(zip(("s", "frame", "kappa", "omega_frame", "position", "velocity", "attitude", "omega",
+                         "omega_total", "axle", "spin_speed"), values))
 
     # ------------------------------------------------------------------ suspension
     def suspension(self, kin):
@@ -294,19 +300,19 @@ class VehicleModel:
                                  a.spring_stiffness, a.spring_damping)
 
     # ------------------------------------------------------------------ wheel-rail contact
-    def contact(self, kin, q, axle_moment=None):
-        """Contact forces and moments (world) on each wheelset and a record of every contact point.
-
-        With a quasi-static wheelset spin, ``axle_moment`` (w,) [N m] is the moment of the other
-        forces about each axle; the spin perturbation that balances it is solved here and written
-        into ``kin`` (``spin_speed``, ``omega_total``)."""
+    def contact_points(self, q):
+        """The contact points of all wheels (the right wheels as left wheels of the mirrored
+        wheelsets, section 3.1.1: configurations w..2w-1) and the wheelsets' Gy, Gz [m]."""
         a, wr = self.a, self.wr
         ws = a.wheelsets
         w = ws.size
         gy, gz = q[ws, 1], a.height[ws] + q[ws, 2]
-        yaw, roll = q[ws, 5], q[ws, 3]
-        # right wheels by the symmetry of section 3.1.1: the left-wheel search of the mirrored wheelset
-        config = make_configuration(np.r_[gy, -gy], np.r_[yaw, yaw], np.r_[roll, -roll], np.r_[gz, gz], "left")
+        wheels = np.empty((4, 2 * w))                    # Gy, yaw, roll, Gz of the left, then the right wheels
+        wheels[0, :w], wheels[0, w:] = gy, -gy
+        wheels[1, :w] = wheels[1, w:] = q[ws, 5]
+        wheels[2, :w], wheels[2, w:] = q[ws, 3], -q[ws, 3]
+        wheels[3, :w] = wheels[3, w:] = gz
+        config = make_configuration(*wheels, "left")
         if wr.patches == "region":
             seeds = self.backend.region_seeds(config)
             self.points_found += seeds[0].size
@@ -315,56 +321,29 @@ class VehicleModel:
             points = self.backend.find_configurations(config)
             self.points_found += points.size
         self.contacts_used += points.size
+        return points, gy, gz
+
+    def contact(self, kin, q, suspension_moment):
+        """Contact forces and moments (world) on each wheelset and a record of every contact point
+        (wheel_rail.py). With a quasi-static wheelset spin the spin perturbation that balances the
+        moments about each axle (``suspension_moment`` (n, 3) [N m]: the suspension's moments) is
+        solved and written into ``kin`` (``spin_speed``, ``omega_total``)."""
+        a, wr = self.a, self.wr
+        points, gy, gz = self.contact_points(q)
+        force, moment, N, force_aux, status, value = wheel_rail_forces(
+            a.size, a.wheelsets, points.config, points.rail, points.normal, points.penetration,
+            points.wheel_curvature, points.rail_curvature, kin["frame"], kin["velocity"], kin["omega_total"],
+            kin["spin_speed"], kin["axle"], gy, gz, suspension_moment, self.contact_modulus, wr.normal_damping,
+            self.creep_enabled, not self.spin_states, self.creep.saturates, self.creep.code,
+            self.creep.kernel_parameters(), wr.friction, self.shear_modulus, wr.poisson, self.speed,
+            reference_speed(self.speed), self._slip_limit, *KALKER_TABLES)
+        if status:
+            raise ContactError(WHEEL_RAIL_STATUS[status].format(value=value))
+        w = a.wheelsets.size
         mirror = np.where(points.config >= w, -1.0, 1.0)
-        wheelset = points.config % w
         flip = np.stack([mirror, mirror, np.ones_like(mirror)], -1)
-        rail = points.rail * flip
-        normal_aux = points.normal * flip
-        frame = kin["frame"][ws][wheelset]
-        centre_aux = np.stack([np.zeros(w), gy, gz], -1)[wheelset]
-        arm = np.einsum("kij,kj->ki", frame, rail - centre_aux)
-        normal = np.einsum("kij,kj->ki", frame, normal_aux)
-        t_long = frame[:, :, 0]
-        t_lat = cross(normal, t_long)
-        body = ws[wheelset]
-        point_velocity = kin["velocity"][body] + cross(kin["omega_total"][body], arm)
-        penetration_rate = -np.einsum("ki,ki->k", point_velocity, normal)  # the spin moves points along the surface
-        A, B = relative_curvatures(points.wheel_curvature[:, 0], points.wheel_curvature[:, 1],
-                                   points.rail_curvature[:, 0], points.rail_curvature[:, 1])
-        B = np.maximum(B, _MIN_CURVATURE)
-        geometry = hertz_geometry(A, B, wr.youngs_modulus, wr.poisson)
-        K = geometry.stiffness
-        N = normal_force(points.penetration, penetration_rate, K, K * wr.normal_damping)
-        axle = kin["axle"][wheelset]
-        f_normal = N[:, None] * normal
-        if self.creep_enabled and points.size:
-            ellipse = hertz_loaded(geometry, N)
-            law = self.creep.contacts(ellipse.semi_axis_longitudinal, ellipse.semi_axis_lateral, N, wr.friction,
-                                      self.shear_modulus, wr.poisson, rolling_speed=self.speed)
-            balance = not self.spin_states
-            fixed = np.bincount(wheelset, np.einsum("ki,ki->k", axle, cross(arm, f_normal)), minlength=w) + axle_moment \
-                if balance else np.zeros(w)
-            delta, f_creep, mz, finite = creep_forces(
-                balance, self.creep.code, self.creep.kernel_parameters(), wheelset, fixed,
-                _SPIN_SLIP_LIMIT * self.speed / a.radius, point_velocity, kin["omega_total"][body], axle, arm, t_long,
-                t_lat, normal, law.a, law.b, law.normal_force, law.friction, law.shear_modulus, *law.coefficients,
-                law.rolling_speed, reference_speed(self.speed), law.contact)
-            if not finite:
-                raise ContactError("creep forces: the creepages of a contact are not finite")
-            if balance:
-                kin["spin_speed"] = kin["spin_speed"] + delta
-                kin["omega_total"] = kin["omega_total"].copy()
-                kin["omega_total"][ws] += delta[:, None] * kin["axle"]
-        else:
-            f_creep, mz = np.zeros((points.size, 3)), np.zeros(points.size)
-        f = f_normal + f_creep
-        m = cross(arm, f) + mz[:, None] * normal
-        force, moment = np.zeros((a.size, 3)), np.zeros((a.size, 3))
-        np.add.at(force, body, f)
-        np.add.at(moment, body, m)
-        f_aux = np.einsum("kji,kj->ki", frame, f)
-        record = dict(wheelset=wheelset, right=points.config >= w, rail=rail, wheel=points.wheel * flip,
-                      normal_force=N, force_aux=f_aux, penetration=points.penetration,
+        record = dict(wheelset=points.config % w, right=points.config >= w, rail=points.rail * flip,
+                      wheel=points.wheel * flip, normal_force=N, force_aux=force_aux, penetration=points.penetration,
                       contact_angle=points.contact_angle, rolling_radius=points.rolling_radius)
         return force, moment, record
 
@@ -377,26 +356,13 @@ class VehicleModel:
         q = np.where(self.locked, 0.0, q)
         kin = self.kinematics(t, q, v, spin)
         f_s, m_s = self.suspension(kin)
-        ws = a.wheelsets
-        f_c, m_c, contact = self.contact(kin, q, np.einsum("ki,ki->k", kin["axle"], m_s[ws]))
+        f_c, m_c, contact = self.contact(kin, q, m_s)
         if record is not None:
             record.update(contact)
             record["kinematics"] = kin
-        frame = kin["frame"]
-        force = f_s + f_c + a.mass[:, None] * np.array([0.0, 0.0, -GRAVITY])
-        moment = m_s + m_c
-        spin_momentum = (a.inertia[ws, 1] * kin["spin_speed"])[:, None] * kin["axle"]
-        moment[ws] -= cross(kin["omega"][ws], spin_momentum)  # gyroscopic moment of the spinning axle
-        # frame acceleration: V^2 kappa towards the curve centre, horizontal
-        normal_h = cross(np.array([0.0, 0.0, 1.0]), frame[:, :, 0])
-        centripetal = (self.speed**2 * kin["kappa"])[:, None] * normal_h
-        linear = np.einsum("nji,nj->ni", frame, force / a.mass[:, None] - centripetal)
-        angular = np.einsum("nji,nj->ni", frame, moment) / a.inertia
-        acceleration = np.where(self.locked, 0.0, np.column_stack([linear, angular]))
-        spin_rate = np.einsum("ki,ki->k", kin["axle"], moment[ws]) / a.inertia[ws, 1] if self.spin_states else []
-        rates = v.copy()
-        rates[:, 3:6] -= np.einsum("nji,nj->ni", frame, kin["omega_frame"])  # relative = absolute - frame's
-        return self.pack(np.where(self.locked, 0.0, rates), acceleration, spin_rate)
+        return equations_of_motion(v, self.locked, a.mass, a.inertia, a.wheelsets, kin["frame"], kin["kappa"],
+                                   kin["omega_frame"], kin["omega"], kin["axle"], kin["spin_speed"], f_s + f_c,
+                                   m_s + m_c, self.speed, self.spin_states > 0)
 
     # ------------------------------------------------------------------ static equilibrium
     def static_equilibrium(self, t: float = 0.0, tolerance: float = 1e-6, lateral_displacement: float = 0.0):

@@ -264,6 +264,8 @@ KALKER_COEFFICIENTS = np.array([
 _LOG_A_OVER_B = np.log(KALKER_A_OVER_B)
 _LOG_COEFFICIENT_SPLINE = PchipInterpolator(_LOG_A_OVER_B, np.log(KALKER_COEFFICIENTS).reshape(len(_LOG_A_OVER_B), -1))
 _END_SLOPES = _LOG_COEFFICIENT_SPLINE.derivative()(_LOG_A_OVER_B[[0, -1]])
+#: the arrays :func:`kalker_kernel` reads after the points: knots, PCHIP polynomials, end slopes
+KALKER_TABLES = (_LOG_A_OVER_B, np.ascontiguousarray(_LOG_COEFFICIENT_SPLINE.c), _END_SLOPES)
 
 
 def kalker_coefficients(a_over_b, poisson=POISSON_STEEL):
@@ -289,13 +291,13 @@ def kalker_coefficients(a_over_b, poisson=POISSON_STEEL):
         Dimensionless coefficients of the broadcast shape of the inputs.
     """
     log_ratio, nu = np.broadcast_arrays(np.log(np.asarray(a_over_b, float)), np.asarray(poisson, float))
-    coefficients = _kalker_kernel(np.ascontiguousarray(log_ratio).ravel(), np.ascontiguousarray(nu).ravel(),
-                                  _LOG_A_OVER_B, _LOG_COEFFICIENT_SPLINE.c, _END_SLOPES)
+    coefficients = kalker_kernel(np.ascontiguousarray(log_ratio).ravel(), np.ascontiguousarray(nu).ravel(),
+                                 *KALKER_TABLES)
     return tuple(row.reshape(log_ratio.shape) for row in coefficients)
 
 
 @njit(cache=True, nogil=True)
-def _kalker_kernel(log_ratio, nu, knots, spline, end_slopes):
+def kalker_kernel(log_ratio, nu, knots, spline, end_slopes):
     """:func:`kalker_coefficients` at points (n,): rows C11, C22, C23, C33 (4, n), from the PCHIP
     polynomials ``spline`` (4 powers, intervals, 12 columns: coefficient-major, nu-minor) of ln C
     over ln(a/b) on ``knots`` and the end slopes (2, 12) beyond them."""

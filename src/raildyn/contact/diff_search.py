@@ -29,6 +29,7 @@ import numpy as np
 from numba import njit
 
 from ..profiles.table import table_point, table_point_exact
+from .point_geometry import profile_at
 
 #: Illinois/Newton steps at most (superlinear; 0.25 mm brackets shrink below 1e-12 m)
 REFINE_STEPS = 30
@@ -366,21 +367,6 @@ def _grow(index, rows):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def interpenetration(R, gy, gz, y, wheel, r0, rail_surface):
-    """h(y) = -D [m] (eq 39 with Gz) at wheel coordinates y_w (k, m) [m] of k configurations
-    (rotations R (k, 3, 3), shifts Gy and Gz (k,) [m]), on the x_w of least D there (the traced
-    root of eq 46, dD/dx = 0), and that x_w (k, m); h is -inf where that x_w does not exist.
-    ``rail_surface``: the rail table's arrays for b alone (contact/patches.py samples h)."""
-    k, m = y.shape
-    h, x = np.empty((k, m)), np.empty((k, m))
-    rot = np.empty(11)
-    for c in range(k):
-        rotation_entries(R[c], rot)
-        interpenetration_row(rot, gy[c], gz[c], y[c], wheel, r0, rail_surface, h[c], x[c])
-    return h, x
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
 def rotation_entries(R, rot):
     """[R2]'s entries r11..r33 (row by row) of one rotation (3, 3) into rot[:9], and A1 = r21 r32,
     C1 = r22 r33 - r23 r32 (eqs 44-45) into rot[9], rot[10]: the helpers' ``rot``."""
@@ -391,24 +377,16 @@ def rotation_entries(R, rot):
     rot[10] = rot[4] * rot[8] - rot[5] * rot[7]
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
-def interpenetration_row(rot, gy, gz, y, wheel, r0, rail_surface, h, x):
-    """One configuration's row of :func:`interpenetration` (rotation entries ``rot``, see
-    :func:`rotation_entries`) at the wheel coordinates y (m,) into h and x (m,)."""
-    if not _row(False, rot, gy, gz, y, wheel, r0, rail_surface, h, x):
-        _row(True, rot, gy, gz, y, wheel, r0, rail_surface, h, x)
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def _row(exact, rot, gy, gz, y, wheel, r0, rail_surface, h, x):
-    """:func:`interpenetration_row` by the tables' polynomials, or with their ``exact`` fallback;
-    False where a table flagged a point (the caller then repeats the row with ``exact``)."""
-    clean = True
-    for j in range(y.size):
-        f, dr, _, wheel_flagged = _profile(exact, wheel, y[j])
-        x[j], Q, valid, _, _, _, _ = _traced_root(rot, r0 + f, dr)
-        b, _, _, rail_flagged = _profile(exact, rail_surface, gy + rot[3] * x[j] + rot[4] * y[j] - rot[5] * Q)  # eq (35)
-        gap = rot[7] * y[j] - rot[8] * Q - b + gz                                                               # D, eq (39)
-        h[j] = -gap if valid and np.isfinite(gap) else -np.inf
-        clean = clean and not (wheel_flagged or rail_flagged)
-    return clean
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def interpenetration_at(rot, gy, gz, y, wheel, r0, rail_surface):
+    """h(y) = -D [m] (eq 39 with Gz) at the wheel coordinate y_w [m] of one configuration
+    (rotation entries ``rot``, see :func:`rotation_entries`; shifts Gy and Gz [m]), on the x_w of
+    least D there (the traced root of eq 46, dD/dx = 0), and that x_w [m]; h is -inf where that
+    x_w does not exist. The tables' polynomials, their exact function where a cell asks for it
+    (point_geometry.profile_at); ``rail_surface``: the rail table's arrays for b alone
+    (contact/patches.py samples h)."""
+    f, dr, _ = profile_at(wheel, y)
+    x, Q, valid, _, _, _, _ = _traced_root(rot, r0 + f, dr)
+    b = profile_at(rail_surface, gy + rot[3] * x + rot[4] * y - rot[5] * Q)[0]   # eq (35)
+    gap = rot[7] * y - rot[8] * Q - b + gz                                       # D, eq (39)
+    return (-gap if valid and np.isfinite(gap) else -np.inf), x

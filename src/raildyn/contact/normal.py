@@ -157,30 +157,50 @@ def _log_ratio_and_slope(t):
 
 @njit(cache=True, nogil=True)
 def _solve_axis_ratio(curvature_ratio):
-    """Solve Johnson's eq. 4.39 for ``t = ln(c_major / c_minor)`` given ``A_max / A_min >= 1`` (n,).
+    """Solve Johnson's eq. 4.39 for ``t = ln(c_major / c_minor)`` given ``A_max / A_min >= 1``.
 
     ``h(t)`` is increasing and convex with slope between 3/2 and 2, so Newton's method started from
     the upper bound ``t = ln(ratio) / 1.5`` decreases monotonically to the root without overshoot
     (4 iterations for ratios up to 1e4). Returns ``t``, ``K(m)`` and ``R_D(0, 1-m, 1)`` at the
-    root, and whether every point converged.
+    root, and whether it converged.
     """
-    n = curvature_ratio.size
-    t, first_kind, major_integral = np.empty(n), np.empty(n), np.empty(n)
+    target = np.log(curvature_ratio)
+    t = target / 1.5
+    for _ in range(_NEWTON_MAX_ITERATIONS):
+        log_ratio, slope, first, major = _log_ratio_and_slope(t)
+        step = (log_ratio - target) / slope
+        if abs(step) <= _NEWTON_TOLERANCE * max(1.0, t):
+            return t, first, major, True
+        t = max(t - step, 0.0)
+    return t, first, major, False
+
+
+@njit(cache=True, nogil=True)
+def ellipse_point(curvature_longitudinal, curvature_lateral, e_star):
+    """The load-independent Hertz solution at one point with relative curvatures A, B > 0 [1/m]
+    and contact modulus ``e_star`` [Pa]: (size [m/N^(1/3)], aspect, K(m), longitudinal is major,
+    stiffness [N/m^1.5], converged); see :class:`_EllipseGeometry`."""
+    smaller = min(curvature_longitudinal, curvature_lateral)
+    t, first_kind, major_integral, converged = _solve_axis_ratio(max(curvature_longitudinal, curvature_lateral) / smaller)
+    # Johnson eq. 4.39c with (K - E)/m = R_D(0, 1-m, 1)/3: c_major**3 = N R_D / (2 pi E_star A_min).
+    size = np.cbrt(major_integral / (2.0 * np.pi * e_star * smaller))
+    # delta = 3 N K / (2 pi c_major E_star) = N**(2/3) / stiffness**(2/3).
+    stiffness = (2.0 * np.pi * size * e_star / (3.0 * first_kind)) ** 1.5
+    return size, np.exp(-t), first_kind, curvature_longitudinal <= curvature_lateral, stiffness, converged
+
+
+@njit(cache=True, nogil=True)
+def _ellipse_points(curvature_longitudinal, curvature_lateral, e_star):
+    """:func:`ellipse_point` at points (n,): rows size, aspect, K(m), longitudinal is major,
+    stiffness (5, n), and whether all converged."""
+    out = np.empty((5, curvature_longitudinal.size))
     converged = True
-    for i in range(n):
-        target = np.log(curvature_ratio[i])
-        ti = target / 1.5
-        done = False
-        for _ in range(_NEWTON_MAX_ITERATIONS):
-            log_ratio, slope, first, major = _log_ratio_and_slope(ti)
-            step = (log_ratio - target) / slope
-            if abs(step) <= _NEWTON_TOLERANCE * max(1.0, ti):
-                done = True
-                break
-            ti = max(ti - step, 0.0)
-        t[i], first_kind[i], major_integral[i] = ti, first, major
+    for i in range(curvature_longitudinal.size):
+        size, aspect, first_kind, major, stiffness, done = ellipse_point(curvature_longitudinal[i], curvature_lateral[i],
+                                                                         e_star[i])
+        out[0, i], out[1, i], out[2, i], out[3, i], out[4, i] = size, aspect, first_kind, major, stiffness
         converged = converged and done
-    return t, first_kind, major_integral, converged
+    return out, converged
 
 
 class _EllipseGeometry(NamedTuple):
@@ -208,18 +228,14 @@ def _ellipse_geometry(curvature_longitudinal, curvature_lateral, youngs_modulus,
             f"at {np.count_nonzero(bad)} of {bad.size} contact points (non-convex gap)"
         )
     e_star = contact_modulus(youngs_modulus, poisson)
-    smaller = np.minimum(curvature_longitudinal, curvature_lateral)
-    ratio = np.maximum(curvature_longitudinal, curvature_lateral) / smaller
-    t, first_kind, major_integral, converged = _solve_axis_ratio(np.ascontiguousarray(ratio, dtype=float).ravel())
+    rows, converged = _ellipse_points(*(np.ascontiguousarray(value, dtype=float).ravel() for value in (
+        curvature_longitudinal, curvature_lateral, np.broadcast_to(e_star, curvature_longitudinal.shape))))
     if not converged:
+        ratio = np.maximum(curvature_longitudinal, curvature_lateral) / np.minimum(curvature_longitudinal, curvature_lateral)
         raise ContactError(f"Hertz eccentricity did not converge for curvature ratios up to {np.max(ratio):.3g}")
-    t, first_kind, major_integral = (value.reshape(ratio.shape) for value in (t, first_kind, major_integral))
-    # Johnson eq. 4.39c with (K - E)/m = R_D(0, 1-m, 1)/3: c_major**3 = N R_D / (2 pi E_star A_min).
-    size = np.cbrt(major_integral / (2.0 * np.pi * e_star * smaller))
-    # delta = 3 N K / (2 pi c_major E_star) = N**(2/3) / stiffness**(2/3).
-    stiffness = (2.0 * np.pi * size * e_star / (3.0 * first_kind)) ** 1.5
-    longitudinal_is_major = curvature_longitudinal <= curvature_lateral
-    return _EllipseGeometry(size, np.exp(-t), first_kind, e_star, longitudinal_is_major, stiffness)
+    size, aspect, first_kind, longitudinal_is_major, stiffness = (row.reshape(curvature_longitudinal.shape) for row in rows)
+    return _EllipseGeometry(size, aspect, first_kind, np.broadcast_to(e_star, size.shape), longitudinal_is_major > 0.5,
+                            stiffness)
 
 
 def _loaded(geometry, normal_force):

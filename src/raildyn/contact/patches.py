@@ -20,10 +20,11 @@ multi-point and semi-Hertzian methods define patches from such regions: Kik and 
 searched whole instead of from one method's points. The method's points only say where the regions
 are; :func:`region_contacts` gives each region its contacts:
 
-1. h is sampled every 0.5 mm over +-12 mm of y_w around each point, on one lattice for all points
-   (a conformal flange region spans about 7 mm, a tread region up to 18 mm); the run of samples
-   with h > 0 around the point is its region, as far as the samples reach. A point inside the
-   whole run of the point before it (the same region, found twice) is dropped.
+1. h is sampled on one lattice for all points, y_w = j 0.5 mm, from each point's own sample
+   outwards until h <= 0, the end of the wheel or 40 mm from the point (a conformal flange region
+   spans about 7 mm, a tread region of new S1002 on UIC60 up to 24 mm); the run of samples with
+   h > 0 around the point is its region. A point inside the whole run of a point before it (the
+   same region, found twice) is dropped.
 2. The local maxima of h in the region (DIFF's minima of D) are its humps, each one Hertz contact.
 3. Neighbouring humps share the interpenetration under their saddle: with the saddle s between
    humps i and j and their prominences p_i = h_i - s, p_j = h_j - s, hump i keeps
@@ -32,7 +33,7 @@ are; :func:`region_contacts` gives each region its contacts:
    would otherwise carry the depth s twice. A hump born at a saddle (prominence 0) enters with
    penetration 0, equal humps carry h - s/2 each, humps of separate regions (s <= 0) their full
    depth: the normal forces stay continuous as humps appear, merge and swap, which an integrator
-   needs.
+   needs. The saddle is the least h on the lattice between the humps (read from their runs).
 4. Each hump's point is the maximum of h refined on samples 20 times closer and by the vertex of
    the parabola through the best of them and its neighbours. A hump reached from two points
    (their samples overlap) is counted once.
@@ -55,96 +56,140 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .base import Configuration, ContactPoints, points_from_minima
-from .diff_search import interpenetration, interpenetration_row, rotation_entries
+from .base import Configuration, ContactPoints
+from .diff_search import interpenetration_at, rotation_entries
+from .pair import CURVATURE_WINDOW
+from .point_geometry import point_geometry, vertical_gaps
 
-#: [m] spacing and half-width of the samples of h around each point (step 1)
-STEP, REACH = 0.5e-3, 12.0e-3
+#: [m] spacing of the lattice of h and the farthest sample from each point (step 1)
+STEP, REACH = 0.5e-3, 40.0e-3
 #: the refinement's samples are this many times closer (step 4)
 REFINE = 20
+_HALF = int(round(REACH / STEP))                   # samples on either side of a point's own
+_NEAR = np.linspace(-1.0, 1.0, REFINE + 1) * STEP  # the refinement's samples about a hump's
 
 
 def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
     """The Hertz contacts of the regions of interpenetration that the points of configurations
     ``index`` at wheel coordinates ``y_w`` [m] lie in (module docstring, steps 1-4; the points a
-    backend's :meth:`~raildyn.contact.base.ContactBackend.region_seeds` gives). ``config`` must
-    have a vertical position (Gz) and be the one the points were found for. Returns the
-    contacts, ordered by configuration and |y_r| like every backend's."""
-    index, y_w = np.asarray(index, dtype=int), np.asarray(y_w, dtype=float)
-    if index.size == 0:
-        return points_from_minima(pair, config, index, np.zeros(0), np.zeros(0))
-    R = config.rotation()
-    offsets = np.arange(-REACH, REACH + 0.5 * STEP, STEP)
+    backend's :meth:`~raildyn.contact.base.ContactBackend.region_seeds` gives, ordered by
+    configuration). ``config`` must have a vertical position (Gz) and be the one the points were
+    found for. Returns the contacts, ordered by configuration and |y_r| like every backend's
+    (compiled: :func:`contacts`)."""
     lo, hi = np.sort(config.side * np.array(pair.wheel_domain))  # the side's wheel
-    # on one lattice for every point: the points of one region, whichever method found them, see
-    # the same samples
-    y = np.clip(np.round(y_w[:, None] / STEP) * STEP + offsets, lo, hi)  # (k, m)
-    hump_index, x_best, y_best = _humps(R[index], config.lateral_displacement[index], config.vertical_position[index],
-                                        index, y_w, y, np.linspace(-1.0, 1.0, REFINE + 1) * STEP, lo, hi,
-                                        pair.wheel_table.kernel_arrays(), pair.nominal_radius,
-                                        pair.rail_table.kernel_arrays("value"))
-    contacts = points_from_minima(pair, config, hump_index, x_best, y_best, R)
-    # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
-    # cos(theta) (the contacts are ordered by |y_r|: matched to the humps by configuration and y_w)
-    by_contact = np.lexsort((contacts.wheel[:, 1], contacts.config))
-    cos = np.cos(contacts.contact_angle[by_contact])
-    depth = contacts.penetration[by_contact] / cos       # h at the hump
-    contacts.penetration[by_contact] -= cos * _saddle_shares(pair, config, R, hump_index, y_best, depth)
-    return contacts.select(contacts.penetration > 0.0)
+    return ContactPoints(config.size, *contacts(
+        config.rotation(), config.lateral_displacement, config.vertical_position, config.side,
+        np.ascontiguousarray(index, dtype=np.int64), np.ascontiguousarray(y_w, dtype=float), lo, hi,
+        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
+        pair.rail_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays("value"), pair.nominal_radius,
+        CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _humps(R, gy, gz, index, y_w, y, near, lo, hi, wheel, r0, rail_surface):
-    """Steps 1, 2 and 4 for the points of configurations ``index`` (k,) at y_w (k,) [m], their
-    rotations R (k, 3, 3), Gy and Gz (k,) [m] and lattices y (k, m) [m] on the side's wheel
-    [lo, hi]: the humps' configurations, x_w and y_w [m], ordered by configuration and y_w, each
-    hump once; ``near`` the refinement's offsets (REFINE + 1,) [m]."""
-    k, m = y.shape
-    centre = m // 2
-    h, x = np.empty((k, m)), np.empty((k, m))
+def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_slope, rail, rail_slope, rail_surface, r0, window,
+             wheel_domain, rail_domain):
+    """:func:`region_contacts` for configurations with rotations R (n, 3, 3), Gy and Gz (n,) [m] on
+    one side (+1 left, -1 right) whose wheel spans [lo, hi] [m], the points' configurations
+    ``index`` (k,) and y_w (k,) [m], the profile tables' arrays (``rail_surface``: b alone) and
+    the pair's r0, curvature window and domains [m]. Returns the contacts' fields of
+    :class:`~raildyn.contact.base.ContactPoints` (config, wheel, rail, penetration, contact angle,
+    rolling radius, normal, wheel and rail curvatures)."""
+    config, x, y, run, runs = _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface)
+    k = config.size
+    rotations = np.empty((k, 3, 3))
+    for i in range(k):
+        rotations[i] = R[config[i]]
+    wheel_point, rail_xy, gap, r, dr, b, db = vertical_gaps(rotations, gy[config], x, y, wheel, rail, r0)
+    depth = -(gap + gz[config])                               # h at the hump, eq (39)
+    # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
+    # cos(theta) = 1 / sqrt(1 + b'^2) (eqs 50-53)
+    shares = _saddle_shares(R, gy, gz, config, y, depth, run, runs, wheel, r0, rail_surface)
+    penetration = (depth - shares) / np.sqrt(1.0 + db**2)
+    kept = np.flatnonzero(penetration > 0.0)
+    # each configuration's contacts by |y_r| (base.make_points' order)
+    kept = kept[np.argsort(np.abs(rail_xy[kept, 1]), kind="mergesort")]
+    kept = kept[np.argsort(config[kept], kind="mergesort")]
+    normal, wheel_curvature, rail_curvature = point_geometry(
+        y[kept], rail_xy[kept, 1], True, r[kept], dr[kept], b[kept], db[kept], wheel, wheel_slope, rail, rail_slope, r0,
+        window, wheel_domain, rail_domain)[4:]
+    rail_point = np.empty((kept.size, 3))
+    rail_point[:, :2], rail_point[:, 2] = rail_xy[kept], b[kept]
+    return (config[kept], wheel_point[kept], rail_point, penetration[kept], np.arctan(side * db[kept]), r[kept], normal,
+            wheel_curvature, rail_curvature)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface):
+    """Steps 1, 2 and 4 for the points of configurations ``index`` (k,) at y_w (k,) [m] (R, Gy, Gz
+    and [lo, hi] as in :func:`contacts`): the humps' configurations, x_w and y_w [m], ordered by
+    configuration and y_w, each hump once, the run each was found in, and the runs: rows (r, 2
+    _HALF + 1) of h [m] on the lattice numbers base + column, with (base, first and last column
+    sampled) (r, 3)."""
+    m = 2 * _HALF + 1
+    h, x, y = np.full((index.size, m), np.nan), np.empty(m), np.empty(m)
+    runs = np.zeros((index.size, 3), dtype=np.int64)
     rot = np.empty(11)
-    found_index, found_y, found_x = [], [], []
-    h_near, x_near = np.empty(near.size), np.empty(near.size)
-    previous_whole, previous_lo, previous_hi = False, 0.0, 0.0
-    for p in range(k):
-        rotation_entries(R[p], rot)
-        interpenetration_row(rot, gy[p], gz[p], y[p], wheel, r0, rail_surface, h[p], x[p])
-        # step 1: the run of samples inside the rail around the point's own sample
-        first = centre
-        while first > 0 and h[p, first - 1] > 0.0:
+    found_index, found_run = [np.int64(0) for _ in range(0)], [np.int64(0) for _ in range(0)]
+    found_y, found_x = [0.0 for _ in range(0)], [0.0 for _ in range(0)]
+    h_near, x_near = np.empty(_NEAR.size), np.empty(_NEAR.size)
+    previous, previous_whole, previous_lo, previous_hi = -1, False, 0.0, 0.0
+    count = 0
+    for p in range(index.size):
+        c = index[p]
+        if c == previous and previous_whole and previous_lo <= y_w[p] <= previous_hi:
+            continue                               # inside the whole run of a point before: found twice
+        rotation_entries(R[c], rot)
+        row = h[count]
+        # step 1: the run of samples inside the rail around the point's own sample, from there
+        # outwards until h <= 0 or the wheel's end (the sample there, y_w = lo or hi, once)
+        base = int(np.round(y_w[p] / STEP)) - _HALF
+        for j in range(m):
+            y[j] = min(max((base + j) * STEP, lo), hi)
+        row[_HALF], x[_HALF] = interpenetration_at(rot, gy[c], gz[c], y[_HALF], wheel, r0, rail_surface)
+        first, closed_left = _HALF, False
+        while first > 0 and lo < y[first]:
+            row[first - 1], x[first - 1] = interpenetration_at(rot, gy[c], gz[c], y[first - 1], wheel, r0, rail_surface)
+            if not row[first - 1] > 0.0:
+                closed_left = True
+                break
             first -= 1
-        end = centre + 1
-        while end < m and h[p, end] > 0.0:
+        end, closed_right = _HALF + 1, False
+        while end < m and y[end - 1] < hi:
+            row[end], x[end] = interpenetration_at(rot, gy[c], gz[c], y[end], wheel, r0, rail_surface)
+            if not row[end] > 0.0:
+                closed_right = True
+                break
             end += 1
-        again = (p > 0 and index[p] == index[p - 1] and previous_whole and previous_lo <= y_w[p] <= previous_hi)
-        previous_whole = first > 0 and end < m     # the run ends inside the samples on both sides
-        previous_lo, previous_hi = min(y[p, first], y[p, end - 1]), max(y[p, first], y[p, end - 1])
-        if again:                                  # inside the run of the point before: found twice
-            continue
+        runs[count, 0], runs[count, 1], runs[count, 2] = base, first - closed_left, end - 1 + closed_right
+        previous, previous_whole = c, closed_left and closed_right     # h <= 0 beyond both ends
+        previous_lo, previous_hi = y[first], y[end - 1]
         # step 2: the humps, the run's samples higher than both neighbours (outside the run is
-        # lower); a run cut by the window's end rises there: no hump, unless the wheel ends there
+        # lower); a run cut at the farthest sample rises there: no hump, unless the wheel ends there
         for j in range(first, end):
-            below = h[p, j - 1] if j > first else -np.inf
-            after = h[p, j + 1] if j + 1 < end else -np.inf
-            if not (h[p, j] > below and h[p, j] >= after and np.isfinite(h[p, j])):
+            below = row[j - 1] if j > first else -np.inf
+            after = row[j + 1] if j + 1 < end else -np.inf
+            if not (row[j] > below and row[j] >= after and np.isfinite(row[j])):
                 continue
-            if (j == 0 or j == m - 1) and not (y[p, j] == lo or y[p, j] == hi):
+            if (j == 0 or j == m - 1) and not (y[j] == lo or y[j] == hi):
                 continue
             # step 4: the largest of the samples spanning the cells on either side, moved to the
             # vertex of the parabola through it and its neighbours
-            samples = y[p, j] + near
-            interpenetration_row(rot, gy[p], gz[p], samples, wheel, r0, rail_surface, h_near, x_near)
+            samples = y[j] + _NEAR
+            for i in range(samples.size):
+                h_near[i], x_near[i] = interpenetration_at(rot, gy[c], gz[c], samples[i], wheel, r0, rail_surface)
             best = _peak(samples, h_near, 2.0 * STEP / REFINE)
             # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
-            cell = min(max(int(np.floor((best - samples[0]) / (samples[1] - samples[0]))), 0), near.size - 2)
+            cell = min(max(int(np.floor((best - samples[0]) / (samples[1] - samples[0]))), 0), _NEAR.size - 2)
             weight = (best - samples[cell]) / (samples[cell + 1] - samples[cell])
-            found_index.append(index[p])
+            found_index.append(c)
             found_y.append(best)
             found_x.append((1.0 - weight) * x_near[cell] + weight * x_near[cell + 1])
+            found_run.append(count)
+        count += 1
     n = len(found_index)
-    hump_index, hump_y, hump_x = np.empty(n, dtype=np.int64), np.empty(n), np.empty(n)
+    hump_index, hump_y, hump_x, hump_run = np.empty(n, dtype=np.int64), np.empty(n), np.empty(n), np.empty(n, dtype=np.int64)
     for i in range(n):
-        hump_index[i], hump_y[i], hump_x[i] = found_index[i], found_y[i], found_x[i]
+        hump_index[i], hump_y[i], hump_x[i], hump_run[i] = found_index[i], found_y[i], found_x[i], found_run[i]
     # by configuration and y_w (stable, as np.lexsort); a hump found from two points of its
     # region is one (distinct humps are a saddle apart)
     order = np.argsort(hump_y, kind="mergesort")
@@ -153,32 +198,40 @@ def _humps(R, gy, gz, index, y_w, y, near, lo, hi, wheel, r0, rail_surface):
     for i in range(1, n):
         keep[i] = not (hump_index[order[i]] == hump_index[order[i - 1]] and hump_y[order[i]] - hump_y[order[i - 1]] < STEP)
     kept = order[keep]
-    return hump_index[kept], hump_x[kept], hump_y[kept]
+    return hump_index[kept], hump_x[kept], hump_y[kept], hump_run[kept], (h[:count], runs[:count])
 
 
-def _saddle_shares(pair, config: Configuration, R, index, y, h) -> np.ndarray:
+@njit(cache=True, nogil=True, error_model="numpy")
+def _saddle_shares(R, gy, gz, index, y, h, run, runs, wheel, r0, rail_surface):
     """The depth [m] each hump leaves to its neighbours (step 3); humps at wheel coordinates y_w
-    [m] with depths h [m] of configurations ``index``, ordered by configuration and y_w. For
-    neighbours i, j with the saddle s between them (the least h on the lattice between them, at
-    least 0) and prominences p_i = h_i - s, p_j = h_j - s, hump i leaves s p_j / (p_i + p_j); a
-    hump with neighbours on both sides leaves the larger of its two shares."""
+    [m] with depths h [m] of configurations ``index``, ordered by configuration and y_w, found in
+    the runs ``run`` of ``runs`` (:func:`_humps`). For neighbours i, j with the saddle s between
+    them (the least h on the lattice between them, at least 0) and prominences p_i = h_i - s,
+    p_j = h_j - s, hump i leaves s p_j / (p_i + p_j); a hump with neighbours on both sides leaves
+    the larger of its two shares."""
+    rows, limits = runs
     shares = np.zeros(index.size)
-    pair_at = np.flatnonzero(index[1:] == index[:-1])      # humps pair_at, pair_at + 1 are neighbours
-    if pair_at.size == 0:
-        return shares
-    lattice = np.ceil(y[pair_at] / STEP)
-    count = np.floor(y[pair_at + 1] / STEP) - lattice + 1  # lattice samples between the two humps
-    columns = np.arange(max(int(count.max()), 1))
-    between = columns < count[:, None]
-    samples = (lattice[:, None] + np.minimum(columns, np.maximum(count[:, None] - 1, 0))) * STEP
-    h_between, _ = _interpenetration(pair, config, R, index[pair_at], samples)
-    saddle = np.where(between, h_between, np.inf).min(axis=1)
-    saddle = np.clip(np.minimum(saddle, np.minimum(h[pair_at], h[pair_at + 1])), 0.0, None)
-    left, right = h[pair_at] - saddle, h[pair_at + 1] - saddle
-    total = left + right
-    share_left = saddle * np.where(total > 0, right / np.where(total > 0, total, 1.0), 0.5)
-    np.maximum.at(shares, pair_at, share_left)
-    np.maximum.at(shares, pair_at + 1, saddle - share_left)
+    rot = np.empty(11)
+    for i in range(index.size - 1):
+        c = index[i]
+        if index[i + 1] != c:
+            continue
+        rotation_entries(R[c], rot)
+        saddle = np.inf
+        for lattice in range(int(np.ceil(y[i] / STEP)), int(np.floor(y[i + 1] / STEP)) + 1):
+            value = np.nan
+            for r in (run[i], run[i + 1]):         # sampled already by one of the humps' runs
+                column = lattice - limits[r, 0]
+                if limits[r, 1] <= column <= limits[r, 2]:
+                    value = rows[r, column]
+            if np.isnan(value):
+                value = interpenetration_at(rot, gy[c], gz[c], lattice * STEP, wheel, r0, rail_surface)[0]
+            saddle = min(saddle, value)
+        saddle = max(min(saddle, h[i], h[i + 1]), 0.0)
+        left, right = h[i] - saddle, h[i + 1] - saddle
+        share_left = saddle * (right / (left + right) if left + right > 0.0 else 0.5)
+        shares[i] = max(shares[i], share_left)
+        shares[i + 1] = max(shares[i + 1], saddle - share_left)
     return shares
 
 
@@ -193,11 +246,3 @@ def _peak(y, h, step):
         if bend < 0.0:
             return y[best] + 0.5 * (h[best - 1] - h[best + 1]) / bend * step
     return y[best]
-
-
-def _interpenetration(pair, config: Configuration, R, index, y) -> tuple[np.ndarray, np.ndarray]:
-    """h(y) = -D [m] (eq 39 with Gz) at wheel coordinates y_w (k, m) [m] of the configurations
-    ``index`` (k,), on the x_w of least D there, and that x_w (diff_search.interpenetration)."""
-    y = np.ascontiguousarray(y, dtype=float)
-    return interpenetration(R[index], config.lateral_displacement[index], config.vertical_position[index], y,
-                            pair.wheel_table.kernel_arrays(), pair.nominal_radius, pair.rail_table.kernel_arrays("value"))

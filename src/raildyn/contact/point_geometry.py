@@ -16,7 +16,7 @@ from numba import njit
 from ..profiles.table import table_point, table_point_exact
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def profile_at(table, y):
     """(f, f', f'') of a left-side table mirrored about 0 (pair.py's _mirrored) at y, with the
     exact fallback where the cell asks for it."""

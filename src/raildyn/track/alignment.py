@@ -33,6 +33,7 @@ from dataclasses import dataclass
 from typing import ClassVar, Sequence, Union
 
 import numpy as np
+from numba import njit
 
 from ..errors import ScenarioError
 
@@ -167,11 +168,18 @@ class Alignment:
                 self.kappa0[piece], self.roll0[piece] = self.kappa_end[piece], self.roll_end[piece] = _end_values(segment)
         # chain the start states: heading and position at the end of each piece start the next
         for piece in range(2, n + 2):
-            previous, u = np.array([piece - 1]), np.array([self.segments[piece - 2].length])
-            self.heading0[piece] = self._heading(previous, u)[0]
-            self.start[piece] = self._planar_position(previous, u)[0]
+            x, y, self.heading0[piece] = _on_piece(self._pieces()[piece - 1], self.segments[piece - 2].length,
+                                                   _GAUSS_NODES, _GAUSS_WEIGHTS)[:3]
+            self.start[piece] = x, y
         self.roll0[0] = self.roll_end[0] = self.roll0[1]
         self.roll0[n + 1] = self.roll_end[n + 1] = self.roll_end[n]
+        #: the pieces as :func:`alignment_states` reads them
+        self.pieces = self._pieces()
+
+    def _pieces(self) -> np.ndarray:
+        """(n + 2, 8): anchor, heading0, start x, start y, kappa0, kappa_slope, roll0, roll_slope."""
+        return np.column_stack([self.anchor, self.heading0, self.start, self.kappa0, self.kappa_slope, self.roll0,
+                                self.roll_slope])
 
     # -- piecewise evaluation -------------------------------------------------------------
 
@@ -181,34 +189,23 @@ class Alignment:
         index = np.searchsorted(self.joins, s, side="right")
         return index, s - self.anchor[index]
 
-    def _heading(self, index, u):
-        return self.heading0[index] + self.kappa0[index] * u + 0.5 * self.kappa_slope[index] * u * u
-
-    def _planar_position(self, index, u):
-        """Gamma(s) in the x_f y_f plane, (..., 2) [m]: the integral of (cos psi, sin psi) over u."""
-        psi0, k0, rate = self.heading0[index], self.kappa0[index], self.kappa_slope[index]
-        # constant curvature (straight, arc, extensions): the exact chord
-        # int_0^u exp(i (psi0 + k0 t)) dt = u sinc(k0 u / 2) exp(i (psi0 + k0 u / 2)), stable as k0 -> 0
-        half = psi0 + 0.5 * k0 * u
-        chord = u * np.sinc(0.5 * k0 * u / np.pi)
-        dx, dy = np.asarray(chord * np.cos(half)), np.asarray(chord * np.sin(half))
-        clothoid = rate != 0.0
-        if np.any(clothoid):
-            # linear curvature: Gauss-Legendre quadrature of (cos psi, sin psi) on [0, u]
-            uc = u[clothoid][..., None]
-            t = 0.5 * uc * (1.0 + _GAUSS_NODES)
-            psi = psi0[clothoid][..., None] + k0[clothoid][..., None] * t + 0.5 * rate[clothoid][..., None] * t * t
-            weights = 0.5 * uc * _GAUSS_WEIGHTS
-            dx[clothoid] = np.sum(weights * np.cos(psi), axis=-1)
-            dy[clothoid] = np.sum(weights * np.sin(psi), axis=-1)
-        return self.start[index] + np.stack([dx, dy], axis=-1)
-
     # -- public evaluation ----------------------------------------------------------------
+
+    def state(self, s) -> tuple[np.ndarray, ...]:
+        """(Gamma(s) in the plane (..., 2) [m], heading [rad], curvature [1/m], cant angle [rad],
+        its rate [rad/m]) in one pass (compiled: :func:`alignment_states`)."""
+        s = np.asarray(s, dtype=float)
+        values = alignment_states(np.ascontiguousarray(s).ravel(), self.joins, self.pieces, _GAUSS_NODES,
+                                  _GAUSS_WEIGHTS).reshape(s.shape + (6,))
+        return values[..., :2], values[..., 2], values[..., 3], values[..., 4], values[..., 5]
+
+    def planar(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(Gamma(s) in the plane (..., 2) [m], heading [rad], curvature [1/m]) in one pass."""
+        return self.state(s)[:3]
 
     def curvature(self, s) -> np.ndarray:
         """kappa(s) [1/m], positive on left-hand curves."""
-        index, u = self.piece(s)
-        return self.kappa0[index] + self.kappa_slope[index] * u
+        return self.state(s)[2]
 
     def curvature_derivative(self, s) -> np.ndarray:
         """dkappa/ds [1/m^2]: nonzero only on clothoids."""
@@ -217,29 +214,47 @@ class Alignment:
 
     def heading(self, s) -> np.ndarray:
         """psi(s) [rad], the tangent's angle from x_f (psi(0) = 0)."""
-        index, u = self.piece(s)
-        return self._heading(index, u)
+        return self.state(s)[1]
 
     def roll(self, s) -> np.ndarray:
         """Signed cant angle beta_c(s) [rad] of eq (6), positive when the left rail is higher."""
-        index, u = self.piece(s)
-        return self.roll0[index] + self.roll_slope[index] * u
+        return self.state(s)[3]
 
     def roll_derivative(self, s) -> np.ndarray:
         """dbeta_c/ds [rad/m]: nonzero only on clothoids that ramp the cant."""
-        index, _ = self.piece(s)
-        return self.roll_slope[index]
+        return self.state(s)[4]
 
-    def state(self, s) -> tuple[np.ndarray, ...]:
-        """(Gamma(s) in the plane (..., 2) [m], heading [rad], curvature [1/m], cant angle [rad],
-        its rate [rad/m]) in one pass (the vehicle dynamics asks for all of them every evaluation)."""
-        index, u = self.piece(s)
-        kappa = self.kappa0[index] + self.kappa_slope[index] * u
-        roll = self.roll0[index] + self.roll_slope[index] * u
-        return self._planar_position(index, u), self._heading(index, u), kappa, roll, self.roll_slope[index]
 
-    def planar(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(Gamma(s) in the plane (..., 2) [m], heading [rad], curvature [1/m]) in one pass."""
-        index, u = self.piece(s)
-        kappa = self.kappa0[index] + self.kappa_slope[index] * u
-        return self._planar_position(index, u), self._heading(index, u), kappa
+@njit(cache=True, nogil=True)
+def _on_piece(piece, u, nodes, weights):
+    """(x, y [m], heading [rad], kappa [1/m], roll [rad], roll rate [rad/m]) at the local abscissa
+    u [m] of a piece (a row of Alignment.pieces), with the Gauss-Legendre rule (nodes, weights)."""
+    psi0, x0, y0, k0, rate, roll0, roll_rate = piece[1], piece[2], piece[3], piece[4], piece[5], piece[6], piece[7]
+    heading = psi0 + k0 * u + 0.5 * rate * u * u
+    if rate == 0.0:
+        # constant curvature (straight, arc, extensions): the exact chord
+        # int_0^u exp(i (psi0 + k0 t)) dt = u sinc(k0 u / 2) exp(i (psi0 + k0 u / 2)), stable as k0 -> 0
+        half = psi0 + 0.5 * k0 * u
+        chord = u * np.sinc(0.5 * k0 * u / np.pi)
+        dx, dy = chord * np.cos(half), chord * np.sin(half)
+    else:
+        # linear curvature: Gauss-Legendre quadrature of (cos psi, sin psi) on [0, u]
+        dx = dy = 0.0
+        for i in range(nodes.size):
+            t = 0.5 * u * (1.0 + nodes[i])
+            psi = psi0 + k0 * t + 0.5 * rate * t * t
+            dx += 0.5 * u * weights[i] * np.cos(psi)
+            dy += 0.5 * u * weights[i] * np.sin(psi)
+    return x0 + dx, y0 + dy, heading, k0 + rate * u, roll0 + roll_rate * u, roll_rate
+
+
+@njit(cache=True, nogil=True)
+def alignment_states(s, joins, pieces, nodes, weights):
+    """:func:`_on_piece` at abscissae s (m,) [m] on the pieces (Alignment.pieces) that the segment
+    limits ``joins`` delimit, as rows (m, 6)."""
+    out = np.empty((s.size, 6))
+    for i in range(s.size):
+        index = np.searchsorted(joins, s[i], side="right")
+        x, y, heading, kappa, roll, roll_rate = _on_piece(pieces[index], s[i] - pieces[index, 0], nodes, weights)
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5] = x, y, heading, kappa, roll, roll_rate
+    return out

@@ -1,0 +1,73 @@
+"""Kinematics of a vehicle's bodies in their track-following frames, compiled (numba).
+
+dynamics.py's module docstring has the coordinates: body b rides with the auxiliary frame F(s_b)
+at s_b = s_start + V t + x_b + q_x (eqs 4-6), its position is O_r(s_b) + F (0, q_y, h_b + q_z),
+its attitude F Rz(yaw) Ry(pitch) Rx(roll), its absolute angular velocity F w (w the velocity
+states), and the frame moves with the velocity (V + q_x') i_r and the angular velocity
+(V + q_x') (kappa k_f + dbeta_c/ds i_r). A wheelset also spins about its axle at V/r0 plus its
+spin perturbation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .track.alignment import _on_piece
+from .track.frames import frame_into
+
+
+@njit(cache=True, nogil=True)
+def small_rotation_into(roll, pitch, yaw, out):
+    """Rz(yaw) Ry(pitch) Rx(roll) [rad] into ``out`` (3, 3)."""
+    cr, sr, cp, sp, cy, sy = np.cos(roll), np.sin(roll), np.cos(pitch), np.sin(pitch), np.cos(yaw), np.sin(yaw)
+    out[0, 0], out[0, 1], out[0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
+    out[1, 0], out[1, 1], out[1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
+    out[2, 0], out[2, 1], out[2, 2] = -sp, cp * sr, cp * cr
+
+
+@njit(cache=True, nogil=True)
+def cross3(a, b):
+    """a x b of two 3-vectors."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@njit(cache=True, nogil=True)
+def body_kinematics(t, q, v, spin, start, speed, x_nominal, height, wheelsets, radius, joins, pieces, nodes, weights):
+    """For n bodies with positions q and velocities v (n, 6) at time t [s] (the vehicle's front at
+    ``start`` [m] at t = 0, moving at ``speed`` [m/s]; nominal positions ``x_nominal`` along the
+    vehicle and heights ``height`` (n,) [m]; the wheelsets' body indices (w,), nominal radii (w,)
+    [m] and spin perturbations ``spin`` (w,) or (0,) [rad/s]; the track's alignment as
+    track.alignment.alignment_states reads it): the abscissae s (n,) [m], frames F (n, 3, 3),
+    curvatures (n,) [1/m], the frames' angular velocities (n, 3) [rad/s], the centres of mass
+    (n, 3) [m], their velocities (n, 3) [m/s], the attitudes (n, 3, 3), the absolute angular
+    velocities without (n, 3) and with the wheelsets' spin (n, 3) [rad/s], the axle directions
+    (w, 3) and the spin speeds (w,) [rad/s], all in the fixed frame."""
+    n = q.shape[0]
+    s = np.empty(n)
+    frame, attitude, rotation = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty((3, 3))
+    kappa, omega_frame = np.empty(n), np.empty((n, 3))
+    position, velocity, omega = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    for i in range(n):
+        s[i] = start + speed * t + x_nominal[i] + q[i, 0]
+        index = np.searchsorted(joins, s[i], side="right")
+        x, y, heading, kappa[i], cant, cant_rate = _on_piece(pieces[index], s[i] - pieces[index, 0], nodes, weights)
+        F = frame[i]
+        frame_into(heading, cant, F)
+        ds = speed + v[i, 0]
+        omega_frame[i, 0], omega_frame[i, 1] = ds * cant_rate * F[0, 0], ds * cant_rate * F[1, 0]
+        omega_frame[i, 2] = ds * (kappa[i] + cant_rate * F[2, 0])
+        arm = F[:, 1] * q[i, 1] + F[:, 2] * (height[i] + q[i, 2])
+        position[i, 0], position[i, 1], position[i, 2] = x + arm[0], y + arm[1], arm[2]
+        velocity[i] = ds * F[:, 0] + cross3(omega_frame[i], arm) + F[:, 1] * v[i, 1] + F[:, 2] * v[i, 2]
+        small_rotation_into(q[i, 3], q[i, 4], q[i, 5], rotation)
+        attitude[i] = F @ rotation
+        omega[i] = F @ v[i, 3:6]      # absolute, from its frame-axes components
+    w = wheelsets.size
+    axle, spin_speed = np.empty((w, 3)), np.empty(w)
+    omega_total = omega.copy()
+    for j in range(w):
+        axle[j] = attitude[wheelsets[j], :, 1]
+        spin_speed[j] = speed / radius[j] + (spin[j] if spin.size else 0.0)
+        omega_total[wheelsets[j]] += spin_speed[j] * axle[j]
+    return s, frame, kappa, omega_frame, position, velocity, attitude, omega, omega_total, axle, spin_speed
