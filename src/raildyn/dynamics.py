@@ -57,12 +57,12 @@ import numpy as np
 from numba import njit
 
 from .contact import backend_for
-from .contact.base import make_configuration
+from .contact.base import MAX_ANGLE, Configuration, make_configuration
 from .contact.creep import KALKER_TABLES, get_creep_model, reference_speed
 from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, contact_modulus
 from .contact.patches import region_contacts
 from .errors import ContactError, OptionError
-from .kinematics import body_kinematics, cross3
+from .kinematics import body_kinematics, cross_into
 from .track.alignment import _GAUSS_NODES, _GAUSS_WEIGHTS
 from .vehicle.elements import suspension_forces
 from .wheel_rail import STATUS as WHEEL_RAIL_STATUS
@@ -82,9 +82,11 @@ def equations_of_motion(v, locked, mass, inertia, wheelsets, frame, kappa, omega
     ``speed`` [m/s]; with ``dynamic_spin`` the wheelsets' spin accelerations follow."""
     n, w = v.shape[0], wheelsets.size
     moment = moment.copy()
+    gyroscopic = np.empty(3)
     for j in range(w):
-        spin_momentum = inertia[wheelsets[j], 1] * spin_speed[j] * axle[j]
-        moment[wheelsets[j]] -= cross3(omega[wheelsets[j]], spin_momentum)   # gyroscopic moment of the spinning axle
+        # gyroscopic moment of the spinning axle: -omega x (I_y spin a)
+        cross_into(omega[wheelsets[j]], inertia[wheelsets[j], 1] * spin_speed[j] * axle[j], gyroscopic)
+        moment[wheelsets[j]] -= gyroscopic
     out = np.zeros(12 * n + (w if dynamic_spin else 0))
     for i in range(n):
         F = frame[i]
@@ -259,6 +261,7 @@ class VehicleModel:
         #: contact points the method found and Hertz contacts used, summed over all evaluations
         #: (they differ with region patches)
         self.points_found = self.contacts_used = 0
+        self._contact_cache: list = []
 
     # ------------------------------------------------------------------ state layout
     @property
@@ -302,7 +305,10 @@ class VehicleModel:
     # ------------------------------------------------------------------ wheel-rail contact
     def contact_points(self, q):
         """The contact points of all wheels (the right wheels as left wheels of the mirrored
-        wheelsets, section 3.1.1: configurations w..2w-1) and the wheelsets' Gy, Gz [m]."""
+        wheelsets, section 3.1.1: configurations w..2w-1) and the wheelsets' Gy, Gz [m]. The
+        points of the last two sets of wheel positions are kept: most columns of a finite-difference
+        Jacobian (velocities, the bodies that are not wheelsets, the wheelsets' x) do not move the
+        wheels relative to their rails."""
         a, wr = self.a, self.wr
         ws = a.wheelsets
         w = ws.size
@@ -312,7 +318,13 @@ class VehicleModel:
         wheels[1, :w] = wheels[1, w:] = q[ws, 5]
         wheels[2, :w], wheels[2, w:] = q[ws, 3], -q[ws, 3]
         wheels[3, :w] = wheels[3, w:] = gz
-        config = make_configuration(*wheels, "left")
+        for cached, points in self._contact_cache:
+            if np.array_equal(cached, wheels):
+                return points, gy, gz
+        if np.isfinite(wheels).all() and np.abs(wheels[1:3]).max() <= MAX_ANGLE:
+            config = Configuration(wheels[0], wheels[1], wheels[2], wheels[3], 1.0)   # make_configuration's checks
+        else:
+            config = make_configuration(*wheels, "left")  # raises the error that names the input
         if wr.patches == "region":
             seeds = self.backend.region_seeds(config)
             self.points_found += seeds[0].size
@@ -321,13 +333,15 @@ class VehicleModel:
             points = self.backend.find_configurations(config)
             self.points_found += points.size
         self.contacts_used += points.size
+        self._contact_cache = [(wheels, points)] + self._contact_cache[:1]
         return points, gy, gz
 
-    def contact(self, kin, q, suspension_moment):
-        """Contact forces and moments (world) on each wheelset and a record of every contact point
-        (wheel_rail.py). With a quasi-static wheelset spin the spin perturbation that balances the
-        moments about each axle (``suspension_moment`` (n, 3) [N m]: the suspension's moments) is
-        solved and written into ``kin`` (``spin_speed``, ``omega_total``)."""
+    def contact(self, kin, q, suspension_moment, record: dict | None = None):
+        """Contact forces and moments (world) on each wheelset (wheel_rail.py); if ``record`` is a
+        dict it receives a record of every contact point. With a quasi-static wheelset spin the
+        spin perturbation that balances the moments about each axle (``suspension_moment`` (n, 3)
+        [N m]: the suspension's moments) is solved and written into ``kin`` (``spin_speed``,
+        ``omega_total``)."""
         a, wr = self.a, self.wr
         points, gy, gz = self.contact_points(q)
         force, moment, N, force_aux, status, value = wheel_rail_forces(
@@ -339,13 +353,15 @@ class VehicleModel:
             reference_speed(self.speed), self._slip_limit, *KALKER_TABLES)
         if status:
             raise ContactError(WHEEL_RAIL_STATUS[status].format(value=value))
-        w = a.wheelsets.size
-        mirror = np.where(points.config >= w, -1.0, 1.0)
-        flip = np.stack([mirror, mirror, np.ones_like(mirror)], -1)
-        record = dict(wheelset=points.config % w, right=points.config >= w, rail=points.rail * flip,
-                      wheel=points.wheel * flip, normal_force=N, force_aux=force_aux, penetration=points.penetration,
-                      contact_angle=points.contact_angle, rolling_radius=points.rolling_radius)
-        return force, moment, record
+        if record is not None:
+            w = a.wheelsets.size
+            flip = np.ones((points.size, 3))
+            flip[points.config >= w, :2] = -1.0
+            record.update(wheelset=points.config % w, right=points.config >= w, rail=points.rail * flip,
+                          wheel=points.wheel * flip, normal_force=N, force_aux=force_aux,
+                          penetration=points.penetration, contact_angle=points.contact_angle,
+                          rolling_radius=points.rolling_radius)
+        return force, moment
 
     # ------------------------------------------------------------------ right-hand side
     def accelerations(self, t, state, record: dict | None = None):
@@ -356,9 +372,8 @@ class VehicleModel:
         q = np.where(self.locked, 0.0, q)
         kin = self.kinematics(t, q, v, spin)
         f_s, m_s = self.suspension(kin)
-        f_c, m_c, contact = self.contact(kin, q, m_s)
+        f_c, m_c = self.contact(kin, q, m_s, record)
         if record is not None:
-            record.update(contact)
             record["kinematics"] = kin
         return equations_of_motion(v, self.locked, a.mass, a.inertia, a.wheelsets, kin["frame"], kin["kappa"],
                                    kin["omega_frame"], kin["omega"], kin["axle"], kin["spin_speed"], f_s + f_c,

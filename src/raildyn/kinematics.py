@@ -26,10 +26,16 @@ def small_rotation_into(roll, pitch, yaw, out):
     out[2, 0], out[2, 1], out[2, 2] = -sp, cp * sr, cp * cr
 
 
-@njit(cache=True, nogil=True)
-def cross3(a, b):
-    """a x b of two 3-vectors."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+@njit(cache=True, nogil=True, inline="always")
+def cross_into(a, b, out):
+    """a x b of two 3-vectors into ``out``."""
+    out[0], out[1], out[2] = a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]
+
+
+@njit(cache=True, nogil=True, inline="always")
+def triple(a, b, c):
+    """a . (b x c) of three 3-vectors."""
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) + a[2] * (b[0] * c[1] - b[1] * c[0])
 
 
 @njit(cache=True, nogil=True)
@@ -59,7 +65,8 @@ def body_kinematics(t, q, v, spin, start, speed, x_nominal, height, wheelsets, r
         omega_frame[i, 2] = ds * (kappa[i] + cant_rate * F[2, 0])
         arm = F[:, 1] * q[i, 1] + F[:, 2] * (height[i] + q[i, 2])
         position[i, 0], position[i, 1], position[i, 2] = x + arm[0], y + arm[1], arm[2]
-        velocity[i] = ds * F[:, 0] + cross3(omega_frame[i], arm) + F[:, 1] * v[i, 1] + F[:, 2] * v[i, 2]
+        cross_into(omega_frame[i], arm, velocity[i])
+        velocity[i] += ds * F[:, 0] + F[:, 1] * v[i, 1] + F[:, 2] * v[i, 2]
         small_rotation_into(q[i, 3], q[i, 4], q[i, 5], rotation)
         attitude[i] = F @ rotation
         omega[i] = F @ v[i, 3:6]      # absolute, from its frame-axes components

@@ -24,6 +24,7 @@ import numpy as np
 from numba import njit
 
 from .contact.creep_laws import point_forces
+from .kinematics import triple
 
 #: [rad/s] the first secant step of the quasi-static spin balance (spin perturbations on curves
 #: are V dr / (2 r0^2) ~ 0.1 rad/s)
@@ -47,8 +48,8 @@ def _dot(u, v):
 
 
 @njit(cache=True, nogil=True)
-def _trial(delta, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat, normal, a, b, N, mu, G,
-           c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment):
+def _trial(delta, model, parameters, wheelset, velocity, omega, axle, arm, t_long, t_lat, normal, a_semi, b, N, mu,
+           G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment):
     """Creep forces (k, 3) and spin moments (k,) into ``creep`` and ``spin_moment`` with the spin
     perturbations delta (w,); returns False where a creepage is not finite."""
     finite = True
@@ -58,15 +59,20 @@ def _trial(delta, model, parameters, wheelset, velocity, omega, axle, arm, t_lon
             spin_moment[k] = 0.0
             continue
         d = delta[wheelset[k]]
-        spin_velocity = np.array([axle[k, 1] * arm[k, 2] - axle[k, 2] * arm[k, 1], axle[k, 2] * arm[k, 0] - axle[k, 0] * arm[k, 2],
-                                  axle[k, 0] * arm[k, 1] - axle[k, 1] * arm[k, 0]])           # a x arm
-        v = velocity[k] + d * spin_velocity
-        w = omega[k] + d * axle[k]
-        xi_x, xi_y, phi = _dot(v, t_long[k]) / reference_speed, _dot(v, t_lat[k]) / reference_speed, _dot(w, normal[k]) / reference_speed
+        a, r = axle[k], arm[k]
+        spin_velocity = (a[1] * r[2] - a[2] * r[1], a[2] * r[0] - a[0] * r[2], a[0] * r[1] - a[1] * r[0])   # a x arm
+        xi_x = xi_y = phi = 0.0
+        for i in range(3):
+            v = velocity[k, i] + d * spin_velocity[i]
+            xi_x += v * t_long[k, i]
+            xi_y += v * t_lat[k, i]
+            phi += (omega[k, i] + d * a[i]) * normal[k, i]
+        xi_x, xi_y, phi = xi_x / reference_speed, xi_y / reference_speed, phi / reference_speed
         finite = finite and np.isfinite(xi_x) and np.isfinite(xi_y) and np.isfinite(phi)
-        fx, fy, mz = point_forces(model, parameters, xi_x, xi_y, phi, a[k], b[k], N[k], mu[k], G[k], c11[k], c22[k],
-                                  c23[k], c33[k], V[k])
-        creep[k] = fx * t_long[k] + fy * t_lat[k]
+        fx, fy, mz = point_forces(model, parameters, xi_x, xi_y, phi, a_semi[k], b[k], N[k], mu[k], G[k], c11[k],
+                                  c22[k], c23[k], c33[k], V[k])
+        for i in range(3):
+            creep[k, i] = fx * t_long[k, i] + fy * t_lat[k, i]
         spin_moment[k] = mz
     return finite
 
@@ -80,9 +86,7 @@ def _axle_moments(delta, fixed, model, parameters, wheelset, velocity, omega, ax
                     G, c11, c22, c23, c33, V, reference_speed, contact, creep, spin_moment)
     moments = fixed.copy()
     for k in range(wheelset.size):
-        f, r = creep[k], arm[k]
-        torque = np.array([r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]])
-        moments[wheelset[k]] += _dot(axle[k], torque + spin_moment[k] * normal[k])
+        moments[wheelset[k]] += triple(axle[k], arm[k], creep[k]) + spin_moment[k] * _dot(axle[k], normal[k])
     return moments, finite
 
 

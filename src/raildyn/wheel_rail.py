@@ -24,7 +24,7 @@ from numba import njit
 
 from .contact.creep import kalker_kernel
 from .contact.normal import ellipse_point
-from .kinematics import cross3
+from .kinematics import cross_into, triple
 from .spin_balance import creep_forces
 
 #: [1/m] floor of the relative lateral curvature B (conformal contact)
@@ -70,13 +70,16 @@ def wheel_rail_forces(n_bodies, wheelsets, config, rail, normal, penetration, wh
         mirror = -1.0 if config[i] >= w else 1.0
         wheelset[i], body[i] = j, wheelsets[j]
         F = frame[body[i]]
-        relative = np.array([mirror * rail[i, 0], mirror * rail[i, 1] - gy[j], rail[i, 2] - gz[j]])
-        arm[i] = F @ relative
-        n_world[i] = F @ np.array([mirror * normal[i, 0], mirror * normal[i, 1], normal[i, 2]])
-        t_long[i] = F[:, 0]
-        t_lat[i] = cross3(n_world[i], t_long[i])
-        omega[i], axles[i] = omega_total[body[i]], axle[j]
-        point_velocity[i] = velocity[body[i]] + cross3(omega[i], arm[i])
+        rx, ry, rz = mirror * rail[i, 0], mirror * rail[i, 1] - gy[j], rail[i, 2] - gz[j]
+        nx, ny, nz = mirror * normal[i, 0], mirror * normal[i, 1], normal[i, 2]
+        for d in range(3):
+            arm[i, d] = F[d, 0] * rx + F[d, 1] * ry + F[d, 2] * rz
+            n_world[i, d] = F[d, 0] * nx + F[d, 1] * ny + F[d, 2] * nz
+            t_long[i, d] = F[d, 0]
+            omega[i, d], axles[i, d] = omega_total[body[i], d], axle[j, d]
+        cross_into(n_world[i], t_long[i], t_lat[i])
+        cross_into(omega[i], arm[i], point_velocity[i])
+        point_velocity[i] += velocity[body[i]]
         rate = -(point_velocity[i, 0] * n_world[i, 0] + point_velocity[i, 1] * n_world[i, 1]
                  + point_velocity[i, 2] * n_world[i, 2])    # the spin moves points along the surface
         A = 0.5 * (wheel_curvature[i, 0] + rail_curvature[i, 0])
@@ -97,13 +100,14 @@ def wheel_rail_forces(n_bodies, wheelsets, config, rail, normal, penetration, wh
         if contact[i]:
             a[i], b[i] = semi_a, semi_b
             log_ratio[i] = np.log(semi_a / semi_b)
-        fixed[j] += axles[i] @ cross3(arm[i], N[i] * n_world[i])
+        fixed[j] += N[i] * triple(axles[i], arm[i], n_world[i])       # a . (arm x N n)
     delta = np.zeros(w)
     creep_force, spin_moment = np.zeros((k, 3)), np.zeros(k)
     if creep and k > 0:
         if balance:
             for j in range(w):
-                fixed[j] += axle[j] @ suspension_moment[wheelsets[j]]
+                m = suspension_moment[wheelsets[j]]
+                fixed[j] += axle[j, 0] * m[0] + axle[j, 1] * m[1] + axle[j, 2] * m[2]
         coefficients = kalker_kernel(log_ratio, np.full(k, poisson), knots, spline, end_slopes)
         loads = np.where(contact, N, 1.0)
         mu = np.full(k, friction) if friction > 0.0 or not saturates else np.ones(k)
@@ -117,9 +121,14 @@ def wheel_rail_forces(n_bodies, wheelsets, config, rail, normal, penetration, wh
             for j in range(w):
                 spin_speed[j] += delta[j]
                 omega_total[wheelsets[j]] += delta[j] * axle[j]
+    f, torque = np.empty(3), np.empty(3)
     for i in range(k):
-        f = N[i] * n_world[i] + creep_force[i]
-        force[body[i]] += f
-        moment[body[i]] += cross3(arm[i], f) + spin_moment[i] * n_world[i]
-        force_aux[i] = frame[body[i]].T @ f
+        F = frame[body[i]]
+        for d in range(3):
+            f[d] = N[i] * n_world[i, d] + creep_force[i, d]
+        cross_into(arm[i], f, torque)
+        for d in range(3):
+            force[body[i], d] += f[d]
+            moment[body[i], d] += torque[d] + spin_moment[i] * n_world[i, d]
+            force_aux[i, d] = F[0, d] * f[0] + F[1, d] * f[1] + F[2, d] * f[2]
     return force, moment, N, force_aux, 0, 0.0
