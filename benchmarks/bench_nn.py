@@ -1,6 +1,8 @@
 """NN contact backend speed: one online call, batched per configuration over 1e5 configurations
-(with DIFF beside it), the parts of a batched call, and (--train) the training time of one laying
-angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train]`.
+(with DIFF beside it), the share handed to DIFF and the floor it sets, the parts of a batched call
+(the compiled kernels of nn_polish.py on one thread), and (--train) the training time of one
+laying angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train]`. Times are the
+best of several runs (wall time; the batched call runs on diff.in_blocks' threads).
 
 Targets (issue 6): one online call <= 20 us, <= 0.5 us per configuration batched over 1e5;
 full training of one laying angle <= 15 min on one core.
@@ -11,8 +13,12 @@ from __future__ import annotations
 import argparse
 import time
 
+import numpy as np
+
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
-from raildyn.contact import WheelRailPair, backend_for
+from raildyn.contact import WheelRailPair, backend_for, nn_polish
+from raildyn.contact.base import make_configuration
+from raildyn.contact.classify import counts
 from raildyn.contact.nn import NeuralNetwork
 from raildyn.contact.metrics import table_9_sample
 
@@ -35,14 +41,29 @@ def main() -> None:
     n = 10_000
     diff_batched = best_time(lambda: diff.find(gy[:n], yaw[:n], roll[:n]), 1) / n
     print(f"{'DIFF':>20}: batched over {n} configurations {diff_batched * 1e6:8.1f} us/configuration")
-    model = nn.model
-    scaled = model.scale(yaw, roll, gy)
+    config = make_configuration(gy, yaw, roll, None, "left")
+    handed = nn_polish.find_points(0, gy.size, *nn_polish.inputs(config), *nn.kernel_arguments)[-1]
+    fallback = best_time(lambda: diff.find(gy[handed], yaw[handed], roll[handed]), 1) / gy.size if handed.size else 0.0
+    print(f"handed to DIFF: {handed.size} of {gy.size} ({100 * handed.size / gy.size:.2f} %), their DIFF call "
+          f"{fallback * 1e6:.3f} us per configuration of the batch (the floor they set)")
+    model, kernel = nn.model, nn.kernel_arguments
+    left, polish_tables = (gy, yaw, roll, 1.0), (kernel[6], kernel[9], kernel[10])   # wheel, rail's slope, r0
+    minima = nn_polish.network_minima(0, gy.size, *left, *kernel[:6], *polish_tables)
+    inputs = nn_polish.inputs(config)
     parts = {
-        "classify (transitions)": lambda: model.transitions.predict(yaw, roll, gy),
-        "classify (lines)": lambda: model.lines.predict(yaw, roll, gy),
-        f"network k=1 ({model.networks[1].layout.hidden} hidden)": lambda: model.networks[1].predict(scaled),
+        "classify (transitions)": lambda: counts(model.transitions.kernel_array(), yaw, roll, gy),
+        "classify (lines)": lambda: counts(model.lines.kernel_array(), yaw, roll, gy),
+        f"network k=1 ({model.networks[1].layout.hidden} hidden)":
+            lambda: model.networks[1].predict(2.0 * (np.column_stack([yaw, roll, gy]) - model.input_low)
+                                              / (model.input_high - model.input_low) - 1.0),
+        "network minima, no polish": lambda: nn_polish.network_minima(
+            0, gy.size, *left, *networks_only.kernel_arguments[:6], *polish_tables),
+        "network minima, polished": lambda: nn_polish.network_minima(0, gy.size, *left, *kernel[:6], *polish_tables),
+        "contact points": lambda: nn_polish.contact_points(0, *minima[:3], gy, yaw, roll, gy, False, 1.0,
+                                                           minima[3].copy(), *kernel[6:]),
+        "whole kernel": lambda: nn_polish.find_points(0, gy.size, *inputs, *kernel),
     }
-    print("parts of a batched call:")
+    print("parts of a batched call (one thread):")
     for name, call in parts.items():
         print(f"  {name:<26} {best_time(call, 3) / gy.size * 1e6:8.3f} us/configuration")
     if args.train:

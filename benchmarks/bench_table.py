@@ -21,7 +21,7 @@ import numpy as np
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
 from raildyn.contact import WheelRailPair, backend_for
 from raildyn.contact.metrics import global_error, table_9_sample, touching_height
-from raildyn.contact.table import Table
+from raildyn.contact.table import Table, table_minima
 
 MM = 1e-3
 
@@ -77,7 +77,7 @@ def main() -> None:
     gz = pressed(diff, gy, yaw, roll, seed=2)
     batched = best_time(lambda: table.find(gy, yaw, roll, gz), 3) / gy.size
     print(f"batched over {gy.size} dynamics-like configurations: {batched * 1e6:.2f} us/configuration")
-    inside = cells[table.lateral.locate(gy)[0], table.yaw.locate(np.abs(yaw))[0], table.roll.locate(roll)[0]]
+    inside = table_minima(0, gy.size, gy, yaw, roll, 1.0, table.kernel_arguments[0])[3] == 0   # interpolated
     g, a, b, z = gy[inside], yaw[inside], roll[inside], gz[inside]
     batched_interpolated = best_time(lambda: table.find(g, a, b, z), 3) / g.size
     print(f"  of which the {g.size} in interpolated cells alone: {batched_interpolated * 1e6:.2f} us/configuration")

@@ -2,7 +2,9 @@
 
 Both classifiers take the left wheel's (alpha, beta, gy) [rad, rad, m] with alpha >= 0 inside the
 Table 3 ranges (the NN backend maps other configurations there by symmetry, and sends those
-outside the ranges to DIFF) and return k (int array).
+outside the ranges to DIFF) and return k (int array). Both are evaluated by compiled code (numba,
+:func:`count_at`, one configuration at a time) from a packed array (:meth:`kernel_array`), which
+the NN backend's compiled pipeline (nn_polish.py) reads too.
 
 - :class:`LineClassifier` — the paper's: the dependence on alpha is weak, so the regions with
   1, 2, ... minima are taken in the (beta, gy) plane alone and bounded by straight lines.
@@ -19,6 +21,7 @@ outside the ranges to DIFF) and return k (int array).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 #: the classifier option values of the NN backend
 CLASSIFIERS = ("transitions", "lines")
@@ -111,13 +114,17 @@ class LineClassifier:
         return unpack(p)
 
     def predict(self, yaw, roll, gy) -> np.ndarray:
-        """k at configurations (alpha is not used)."""
+        """k at configurations (alpha is not used: ``yaw`` may be None)."""
         roll, gy = np.broadcast_arrays(np.ravel(roll), np.ravel(gy))
-        k = np.ones(roll.shape, dtype=int)
-        for count, (a_low, b_low), (a_high, b_high) in sorted(
-                zip(self.band_counts, self.low_lines, self.high_lines), key=lambda band: band[0]):
-            k[(gy >= a_low + b_low * roll) & (gy <= a_high + b_high * roll)] = count
-        return k
+        return counts(self.kernel_array(), np.zeros(roll.shape), roll, gy)
+
+    def kernel_array(self) -> np.ndarray:
+        """The packed array of :func:`count_at`: [1 (the lines' kind), number of bands, then per
+        band in increasing order of its count (a stable sort: of equal counts the later band wins,
+        as listed) count, a_low, b_low, a_high, b_high]."""
+        order = np.argsort(self.band_counts, kind="stable")
+        bands = np.column_stack([self.band_counts, self.low_lines, self.high_lines])[order]
+        return np.concatenate([[_LINES, order.size], bands.ravel()])
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {"band_counts": self.band_counts, "low_lines": self.low_lines, "high_lines": self.high_lines}
@@ -167,29 +174,22 @@ class TransitionClassifier:
         self.positions = np.asarray(positions, dtype=float)
         self.values = np.asarray(values, dtype=np.uint8)
         self.low, self.high = np.asarray(low, dtype=float)[:2], np.asarray(high, dtype=float)[:2]
+        self._packed = None
 
     def predict(self, yaw, roll, gy) -> np.ndarray:
         """k at configurations inside the grid's (alpha, beta) span."""
-        yaw, roll, gy = (np.ravel(a) for a in np.broadcast_arrays(yaw, roll, gy))
-        shape = np.array(self.positions.shape[:2])
-        cell = (np.stack([yaw, roll], axis=-1) - self.low) / (self.high - self.low) * (shape - 1)
-        corner = np.minimum(np.maximum(np.floor(cell).astype(int), 0), shape - 2)
-        t = cell - corner                                                      # (N, 2) in [0, 1]
-        offsets = np.array([[0, 0], [1, 0], [0, 1], [1, 1]])
-        nodes = corner[:, None, :] + offsets                                   # (N, 4, 2)
-        weights = np.prod(np.where(offsets == 1, t[:, None, :], 1.0 - t[:, None, :]), axis=-1)
-        positions = self.positions[nodes[..., 0], nodes[..., 1]]               # (N, 4, T)
-        values = self.values[nodes[..., 0], nodes[..., 1]]                     # (N, 4, T + 1)
-        alike = np.all(values == values[:, :1], axis=(1, 2))
-        finite = np.isfinite(positions)
-        alike &= np.all(finite == finite[:, :1], axis=(1, 2))
-        nearest = np.argmax(weights, axis=1)
-        rows = np.arange(yaw.size)
-        line = positions[rows, nearest]                                        # (N, T)
-        blended = np.einsum("nc,nct->nt", weights, np.where(finite, positions, 0.0))
-        line = np.where(alike[:, None] & finite[rows, nearest], blended, line)
-        run = np.sum(gy[:, None] > line, axis=1)
-        return values[rows, nearest, run].astype(int)
+        yaw, roll, gy = (np.ravel(a).astype(float) for a in np.broadcast_arrays(yaw, roll, gy))
+        return counts(self.kernel_array(), yaw, roll, gy)
+
+    def kernel_array(self) -> np.ndarray:
+        """The packed array of :func:`count_at`: [0 (the transitions' kind), n_alpha, n_beta, T,
+        the (alpha, beta) ends low and high, positions (n_alpha, n_beta, T) [m] (NaN: no such
+        transition), values (n_alpha, n_beta, T + 1)], C order."""
+        if self._packed is None:
+            n_alpha, n_beta, T = self.positions.shape
+            self._packed = np.concatenate([[_TRANSITIONS, n_alpha, n_beta, T], self.low, self.high,
+                                           self.positions.ravel(), self.values.ravel().astype(float)])
+        return self._packed
 
     def to_arrays(self) -> dict[str, np.ndarray]:
         return {"positions": self.positions.astype(np.float32), "values": self.values, "low": self.low,
@@ -198,3 +198,66 @@ class TransitionClassifier:
     @classmethod
     def from_arrays(cls, arrays: dict) -> "TransitionClassifier":
         return cls(arrays["positions"], arrays["values"], arrays["low"], arrays["high"])
+
+
+# ----------------------------------------------------------------------------- compiled
+#: the kinds of packed classifier (first entry of :meth:`TransitionClassifier.kernel_array` and
+#: :meth:`LineClassifier.kernel_array`)
+_TRANSITIONS, _LINES = 0.0, 1.0
+
+
+@njit(cache=True, nogil=True)
+def count_at(packed, alpha, beta, gy):
+    """k of one configuration (alpha, beta, gy) [rad, rad, m] by the classifier packed in
+    ``packed`` (either kind; the classes' docstrings have the rules)."""
+    if packed[0] == _LINES:
+        k = 1
+        for band in range(int(packed[1])):
+            b = 2 + 5 * band
+            if packed[b + 1] + packed[b + 2] * beta <= gy <= packed[b + 3] + packed[b + 4] * beta:
+                k = int(packed[b])
+        return k
+    n_alpha, n_beta, T = int(packed[1]), int(packed[2]), int(packed[3])
+    positions = 8
+    values = positions + n_alpha * n_beta * T
+    # the cell of the (alpha, beta) grid and the fractions t in it
+    u = (alpha - packed[4]) / (packed[6] - packed[4]) * (n_alpha - 1)
+    v = (beta - packed[5]) / (packed[7] - packed[5]) * (n_beta - 1)
+    i = min(max(int(np.floor(u)), 0), n_alpha - 2)
+    j = min(max(int(np.floor(v)), 0), n_beta - 2)
+    t, s = u - i, v - j
+    # the four lines (i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1), their bilinear weights and
+    # the nearest (the first of the largest weight)
+    nodes = (i * n_beta + j, (i + 1) * n_beta + j, i * n_beta + j + 1, (i + 1) * n_beta + j + 1)
+    weights = ((1.0 - t) * (1.0 - s), t * (1.0 - s), (1.0 - t) * s, t * s)
+    nearest = 0
+    for c in range(1, 4):
+        if weights[c] > weights[nearest]:
+            nearest = c
+    alike = True
+    for c in range(1, 4):
+        for m in range(T + 1):
+            alike = alike and packed[values + nodes[c] * (T + 1) + m] == packed[values + nodes[0] * (T + 1) + m]
+        for m in range(T):
+            alike = alike and (np.isfinite(packed[positions + nodes[c] * T + m])
+                               == np.isfinite(packed[positions + nodes[0] * T + m]))
+    run = 0
+    for m in range(T):
+        line = packed[positions + nodes[nearest] * T + m]
+        if alike and np.isfinite(line):
+            line = 0.0
+            for c in range(4):
+                position = packed[positions + nodes[c] * T + m]
+                line += weights[c] * (position if np.isfinite(position) else 0.0)
+        if gy > line:
+            run += 1
+    return int(packed[values + nodes[nearest] * (T + 1) + run])
+
+
+@njit(cache=True, nogil=True)
+def counts(packed, alpha, beta, gy):
+    """:func:`count_at` of configurations (n,): k (n,)."""
+    k = np.empty(alpha.size, dtype=np.int64)
+    for n in range(alpha.size):
+        k[n] = count_at(packed, alpha[n], beta[n], gy[n])
+    return k

@@ -1,5 +1,6 @@
 """A feed-forward network with one tanh hidden layer and a linear output layer (paper section 4.1.2),
-evaluated with numpy and differentiated exactly with CasADi.
+evaluated in double precision with numpy (training), compiled for online use (numba,
+:func:`evaluate_point`), and differentiated exactly with CasADi.
 
     y = W2 tanh(W1 u + b1) + b2,    u in [-1, 1]^n_in (scaled inputs), y (n_out,) scaled outputs
 
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from numba import njit
 
 
 @dataclass(frozen=True)
@@ -55,23 +57,81 @@ def evaluate(layout: Layout, w: np.ndarray, u: np.ndarray) -> np.ndarray:
     return np.tanh(u @ W1.T + b1) @ W2.T + b2
 
 
-def single_precision(layout: Layout, w: np.ndarray) -> tuple[np.ndarray, ...]:
-    """(W1, b1, W2, b2) in float32 for :func:`evaluate_fast` (made once per network)."""
-    return tuple(part.astype(np.float32) for part in layout.unpack(np.asarray(w, dtype=float)))
+def pack(layout: Layout, w: np.ndarray) -> np.ndarray:
+    """The packed array of a network for :func:`evaluate_point`: [n_in, hidden, n_out, W1^T
+    (row-major, n_in x hidden), b1, W2 (row-major, n_out x hidden), b2], the parameters rounded to
+    float32 (the online networks have always been evaluated with float32 parameters; the rounding
+    moves the outputs by about 1e-5 of their scaled range against :func:`evaluate`, microns on the
+    contact points, which the NN backend's Newton polish removes) and held as float64."""
+    W1, b1, W2, b2 = (part.astype(np.float32).astype(float) for part in layout.unpack(np.asarray(w, dtype=float)))
+    return np.concatenate([[layout.inputs, layout.hidden, layout.outputs], W1.T.ravel(), b1, W2.ravel(), b2])
 
 
-def evaluate_fast(parts: tuple[np.ndarray, ...], u: np.ndarray) -> np.ndarray:
-    """:func:`evaluate` with the parameters of :func:`single_precision` and the hidden layer in
-    single precision (online use): numpy's float32 tanh is vectorised and about 20 times faster
-    than its float64 one. The outputs differ from :func:`evaluate` by about 1e-5 of their scaled
-    range (microns on the contact points; the Newton polish of the NN backend removes them)."""
-    W1, b1, W2, b2 = parts
-    u = np.asarray(u, dtype=np.float32)
-    hidden = np.tile(b1, (u.shape[0], 1))
-    for j in range(W1.shape[1]):                        # a 3-wide product is faster as 3 rank-1 updates
-        hidden += u[:, j:j + 1] * W1[:, j]
-    np.tanh(hidden, out=hidden)
-    return (hidden @ W2.T).astype(float) + b2
+#: the rational approximation of tanh (:func:`fast_tanh`): x p(x^2) / q(x^2) of degrees 13/6, the
+#: minimax coefficients of Eigen's generic_fast_tanh_float (also XLA's and onnxruntime MLAS's),
+#: with the argument clamped to +-9 (XLA, MLAS). Evaluated in float64 its error is below 2.6e-8
+#: everywhere (tests/unit/contact/test_nn_kernels.py), the accuracy of float32 (half an ulp at 1:
+#: 3e-8), where libm's tanh would be about 20 times slower and does not vectorize.
+_TANH_P = (4.89352455891786e-03, 6.37261928875436e-04, 1.48572235717979e-05, 5.12229709037114e-08,
+           -8.60467152213735e-11, 2.00018790482477e-13, -2.76076847742355e-16)
+_TANH_Q = (4.89352518554385e-03, 2.26843463243900e-03, 1.18534705686654e-04, 1.19825839466702e-06)
+_TANH_CLAMP = 9.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def fast_tanh(x):
+    """tanh(x) to within 2.6e-8 by the rational approximation above (branch-free: vectorizes)."""
+    c = min(max(x, -_TANH_CLAMP), _TANH_CLAMP)
+    c2 = c * c
+    p = _TANH_P[6]
+    p = p * c2 + _TANH_P[5]
+    p = p * c2 + _TANH_P[4]
+    p = p * c2 + _TANH_P[3]
+    p = p * c2 + _TANH_P[2]
+    p = p * c2 + _TANH_P[1]
+    p = p * c2 + _TANH_P[0]
+    q = _TANH_Q[3]
+    q = q * c2 + _TANH_Q[2]
+    q = q * c2 + _TANH_Q[1]
+    q = q * c2 + _TANH_Q[0]
+    return c * p / q
+
+
+@njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def evaluate_point(net, start, u, hidden, out):
+    """The outputs (n_out,) into ``out`` of the network packed (:func:`pack`) in ``net`` from index
+    ``start``, at the scaled inputs u (n_in,): y = W2 tanh(W1 u + b1) + b2 with tanh by
+    :func:`fast_tanh`, in float64; ``hidden`` is room for the hidden layer (at least its size).
+    The loops run over the hidden neurons innermost, in any order of the sums, and without the
+    division's zero check (error_model "numpy"), so that they vectorize."""
+    n_in, size, n_out = int(net[start]), int(net[start + 1]), int(net[start + 2])
+    w1 = start + 3
+    b1 = w1 + size * n_in
+    w2 = b1 + size
+    b2 = w2 + n_out * size
+    for j in range(size):
+        hidden[j] = net[b1 + j]
+    for i in range(n_in):
+        ui = u[i]
+        for j in range(size):
+            hidden[j] += net[w1 + i * size + j] * ui
+    for j in range(size):
+        hidden[j] = fast_tanh(hidden[j])
+    for o in range(n_out):
+        total = net[b2 + o]
+        for j in range(size):
+            total += net[w2 + o * size + j] * hidden[j]
+        out[o] = total
+
+
+@njit(cache=True, nogil=True)
+def evaluate_packed(net, u):
+    """:func:`evaluate_point` at the rows of u (N, n_in): outputs (N, n_out)."""
+    out = np.empty((u.shape[0], int(net[2])))
+    hidden = np.empty(int(net[1]))
+    for n in range(u.shape[0]):
+        evaluate_point(net, 0, u[n], hidden, out[n])
+    return out
 
 
 class _MappedJacobian:

@@ -7,13 +7,20 @@ symmetries of :mod:`~raildyn.contact.training_data`):
 2. the k-network (:mod:`~raildyn.contact.network`, inputs phi = (alpha, beta, gy) of eq (55)
    scaled to [-1, 1]) gives the k minima as wheel-frame points (x_w, y_w);
 3. (beyond the paper; option ``newton_steps``, default 5) each predicted point is polished by
-   Newton steps on grad D = 0 (eq 36) with the exact gradient and Hessian of D (eq 37), retried
-   from y_w +- 2.5 mm where that fails, and kept only if it ends at a better point where the
-   Hessian is positive definite (eq 38), within 6 mm of the network's point, not on the minimum
-   another point of its configuration went to (:meth:`NeuralNetwork.polish`); otherwise the
-   network's point stays the answer;
-4. :func:`~raildyn.contact.base.points_from_minima` computes the rail points, penetrations (eqs
-   50-54), contact angles and curvatures from the profiles at those points, as for DIFF.
+   at most that many Newton steps on grad D = 0 (eq 36) with the exact gradient and Hessian of D
+   (eq 37), fewer once a step is below 1e-12 m, retried from y_w +- 2.5 mm where that fails, and
+   kept only if it ends at a better point where the Hessian is positive definite (eq 38), within
+   6 mm of the network's point, not on the minimum another point of its configuration went to
+   (:func:`~raildyn.contact.nn_polish.polish`: of the starts, the one ending with the smallest
+   gradient wins); otherwise the network's point stays the answer;
+4. the rail points, penetrations (eqs 50-54), contact angles and curvatures from the profiles at
+   those points, as for DIFF (:func:`~raildyn.contact.nn_polish.contact_points`, the compiled
+   counterpart of :func:`~raildyn.contact.base.points_from_minima`).
+
+All four steps, the symmetry mapping and the range check run compiled (numba), one
+configuration at a time, in one call (:func:`~raildyn.contact.nn_polish.find_points`; large
+batches in blocks on threads); the networks' tanh is a rational approximation accurate to
+2.6e-8 (:func:`~raildyn.contact.network.fast_tanh`).
 
 Why the polish: a network point a distance delta off the true minimum has D higher by about
 delta^T H delta / 2, so its computed penetration is too small by that much, and the Table 10
@@ -45,13 +52,11 @@ import numpy as np
 
 from ..errors import OptionError
 from . import nn_polish
-from .base import (Configuration, ContactBackend, ContactPoints, backend_for, overlapping_minima, points_from_minima,
-                   register, vertical_gaps, with_diff_seeds)
+from .base import Configuration, ContactBackend, ContactPoints, backend_for, register, with_diff_seeds
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
-from .diff import in_blocks
-from .network import Layout, evaluate_fast, single_precision
-from .pair import WheelRailPair
+from .network import Layout, evaluate_packed, pack
+from .pair import CURVATURE_WINDOW, WheelRailPair
 
 #: bump when the layout of weights files changes
 WEIGHTS_FORMAT = 1
@@ -75,11 +80,13 @@ class PointNetwork:
     output_high: np.ndarray
 
     def __post_init__(self):
-        self._single = single_precision(self.layout, self.weights)
+        self.packed = pack(self.layout, self.weights)
 
     def predict(self, scaled_inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """x_w and y_w [m], each (N, k), ordered by y_w as trained."""
-        out = evaluate_fast(self._single, scaled_inputs)
+        """x_w and y_w [m], each (N, k), ordered by y_w as trained (the compiled evaluation of the
+        online pipeline, network.evaluate_point)."""
+        scaled = np.ascontiguousarray(scaled_inputs, dtype=float).reshape(-1, self.layout.inputs)
+        out = evaluate_packed(self.packed, scaled)
         out = self.output_low + 0.5 * (out + 1.0) * (self.output_high - self.output_low)
         return out[:, 0::2], out[:, 1::2]
 
@@ -98,16 +105,20 @@ class NetworkModel:
     lines: LineClassifier
     info: dict = field(default_factory=dict)
 
-    def scale(self, yaw, roll, gy) -> np.ndarray:
-        """Inputs phi (eq 55) scaled to [-1, 1] over the trained ranges, shape (N, 3)."""
-        phi = np.stack([yaw, roll, gy], axis=-1)
-        return 2.0 * (phi - self.input_low) / (self.input_high - self.input_low) - 1.0
-
-    def inside(self, yaw, roll, gy) -> np.ndarray:
-        """Configurations inside the trained ranges."""
-        phi = np.stack([yaw, roll, gy], axis=-1)
-        span = _RANGE_TOLERANCE * (self.input_high - self.input_low)
-        return np.all((phi >= self.input_low - span) & (phi <= self.input_high + span), axis=-1)
+    def kernel_array(self) -> np.ndarray:
+        """The packed array the compiled pipeline reads (nn_polish.network_minima): [input_low (3),
+        input_high (3), K (the largest k with a network, plus 1), the largest hidden layer, the
+        start of each k's block (K; -1 without a network)], then per network its block [k,
+        output_low (2k), output_high (2k), the network's packed array (network.pack)]."""
+        size = max(self.networks) + 1
+        header = [*self.input_low, *self.input_high, size, max(net.layout.hidden for net in self.networks.values())]
+        starts, blocks = np.full(size, -1.0), []
+        offset = len(header) + size
+        for k, net in sorted(self.networks.items()):
+            starts[k] = offset
+            blocks.append(np.concatenate([[k], net.output_low, net.output_high, net.packed]))
+            offset += blocks[-1].size
+        return np.concatenate([header, starts, *blocks])
 
 
 def save_model(model: NetworkModel, path) -> None:
@@ -173,8 +184,8 @@ class NeuralNetwork(ContactBackend):
     Options: ``weights`` — path of a weights file (default: the shipped file for the pair's laying
     angle); ``classifier`` — "transitions" (where the DIFF count changes along the gy lines of the
     Table 3 grid, interpolated; default) or "lines" (the paper's straight-line regions in (beta,
-    gy), section 4.1.1); ``newton_steps`` — polishing Newton steps on eq (36) per point (0: the
-    networks' points as they are, as in the paper).
+    gy), section 4.1.1); ``newton_steps`` — the most polishing Newton steps on eq (36) per point
+    (0: the networks' points as they are, as in the paper).
     """
 
     name = "NN"
@@ -191,19 +202,20 @@ class NeuralNetwork(ContactBackend):
         weights = self.settings["weights"]
         self.model = load_model(default_weights(pair) if weights is None else weights, pair)
         self.classifier = self.model.transitions if self.settings["classifier"] == "transitions" else self.model.lines
-
-    def left_inputs(self, config: Configuration):
-        """The configurations as left-wheel ones with alpha >= 0 (symmetries of training_data):
-        (alpha, beta, gy) and the signs (sx, sy) that map the predicted minima back, x_w = sx x,
-        y_w = sy y."""
-        side = config.side
-        yaw = side * config.yaw
-        sx = np.where(yaw < 0.0, -1.0, 1.0)
-        return np.abs(yaw), side * config.roll, side * config.lateral_displacement, sx, side
+        #: the kernels' arguments after the configurations' (nn_polish.find_points); the polish
+        # reads the rail's b' exactly, its b'' (the Newton step and eq 38 only) from the
+        # polynomial also in the cells where it misses by more than 1e-4 (the gauge face: 0.35 %
+        # at worst): a call into the exact function costs more than a whole polish
+        self.kernel_arguments = (self.model.kernel_array(), self.classifier.kernel_array(), _RANGE_TOLERANCE,
+                                 int(steps), np.array([0.0, -_RESTART_OFFSET, _RESTART_OFFSET]), _MAX_NEWTON_STEP,
+                                 pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"),
+                                 pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope"),
+                                 pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        index, x, y, R, fallback = self._network_minima(config)
-        points = points_from_minima(self.pair, config, index, x, y, R)
+        *fields, fallback = nn_polish.blocks(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,
+                                             config.size)
+        points = ContactPoints(config.size, *fields)
         if fallback.size == 0:
             return points
         gz = None if config.vertical_position is None else config.vertical_position[fallback]
@@ -221,64 +233,8 @@ class NeuralNetwork(ContactBackend):
         own humps)."""
         self.calls += 1
         self.configurations += config.size
-        index, x, y, R, fallback = self._network_minima(config)
-        return with_diff_seeds(self.pair, config, *overlapping_minima(self.pair, config, index, x, y, R), fallback)
+        index, y_w, fallback = nn_polish.blocks(nn_polish.find_seeds, nn_polish.inputs(config), self.kernel_arguments,
+                                                config.size)
+        return with_diff_seeds(self.pair, config, index, y_w, fallback)
 
-    def _network_minima(self, config: Configuration):
-        """The networks' (polished) minima (x_w, y_w) [m] of the configurations they answer, with
-        their configuration indices and the rotations; and the configurations they do not answer
-        (outside the trained ranges, a count without a network, or a point off the profiles)."""
-        yaw, roll, gy, sx, sy = self.left_inputs(config)
-        inside = self.model.inside(yaw, roll, gy)
-        counts = np.zeros(config.size, dtype=int)
-        counts[inside] = self.classifier.predict(yaw[inside], roll[inside], gy[inside])
-        index, x, y = [], [], []
-        scaled = self.model.scale(yaw, roll, gy)
-        for k, network in self.model.networks.items():
-            which = np.nonzero(inside & (counts == k))[0]
-            if which.size:
-                xk, yk = network.predict(scaled[which])
-                index.append(np.repeat(which, k))
-                x.append((sx[which, None] * xk).ravel())
-                y.append((sy * yk).ravel())
-        index, x, y = (np.concatenate(a) if a else np.zeros(0, dtype=t) for a, t in ((index, int), (x, float), (y, float)))
-        R = config.rotation()
-        if self.settings["newton_steps"]:
-            x, y = self.polish(config, R, index, x, y)
-        # a point off the wheel or above no rail (a network output beyond the profiles) is no answer
-        with np.errstate(invalid="ignore"):
-            off = ~np.isfinite(vertical_gaps(self.pair, config, index, x, y, R)[2])
-        unusable = ~inside | ~np.isin(counts, list(self.model.networks))
-        unusable[index[off]] = True
-        kept = ~unusable[index]
-        return index[kept], x[kept], y[kept], R, np.nonzero(unusable)[0]
 
-    def polish(self, config: Configuration, R: np.ndarray, index, x, y):
-        """Newton steps on (D_x, D_y) = 0 (eq 36) from the network's wheel points (x, y) [m] of
-        configurations ``index`` (compiled: nn_polish.py). Where they do not reach a better
-        point, they are retried from the network point moved by +-_RESTART_OFFSET in y_w (a point
-        the network put between two branches of a discontinuity). A polished point replaces the
-        network's only if the Hessian is positive definite there (eq 38), its gradient is smaller
-        than at the network's point, it is within _MAX_NEWTON_STEP of it and no other point of
-        its configuration went to the same minimum; of the starts, the one ending with the
-        smallest gradient wins."""
-        pair = self.pair
-        rotations, shifts = np.ascontiguousarray(R[index]), np.ascontiguousarray(config.lateral_displacement[index])
-        x, y = np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(y, dtype=float)
-        offsets = np.array([0.0, -_RESTART_OFFSET, _RESTART_OFFSET])
-        # the rail's b' exactly, its b'' (the Newton step and eq 38 only) from the polynomial also
-        # in the cells where it misses by more than 1e-4 (the gauge face: 0.35 % at worst): a call
-        # into the exact function costs more than a whole polish
-        wheel, rail = pair.wheel_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope")
-        parts = in_blocks(lambda block: nn_polish.polish(rotations[block], shifts[block], x[block], y[block],
-                                                         self.settings["newton_steps"], offsets, _MAX_NEWTON_STEP,
-                                                         wheel, rail, pair.nominal_radius), index.size)
-        best_x = np.concatenate([part[0] for part in parts]) if parts else x.copy()
-        best_y = np.concatenate([part[1] for part in parts]) if parts else y.copy()
-        order = np.lexsort((best_y, index))
-        twin = np.zeros(index.size, dtype=bool)
-        same = ((np.diff(index[order]) == 0) & (np.abs(np.diff(best_y[order])) < 1e-7)
-                & (np.abs(np.diff(best_x[order])) < 1e-7))
-        twin[order[1:]] |= same
-        twin[order[:-1]] |= same
-        return np.where(twin, x, best_x), np.where(twin, y, best_y)

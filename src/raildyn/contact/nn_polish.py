@@ -1,6 +1,9 @@
-"""The NN backend's Newton polish, compiled (numba): from each network point, Newton steps on
-(D_x, D_y) = 0 (eq 36) towards the minimum of D it stands for (nn.NeuralNetwork.polish has the
-rules; this is its arithmetic, one point at a time).
+"""The NN backend's online pipeline, compiled (numba), one configuration at a time: the symmetry
+mapping, the range check, the classifier, the k-network, the Newton polish of its points and the
+twin check (:func:`network_minima`; nn.NeuralNetwork has the rules); then, shared with the TABLE
+backend, the contact quantities at the minima of D (:func:`contact_points`, :func:`overlapping`):
+the compiled counterparts of base.points_from_minima and base.overlapping_minima, built on the
+kernels of point_geometry.py.
 """
 
 from __future__ import annotations
@@ -8,8 +11,20 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .classify import count_at
+from .diff import in_blocks
 from .diff_search import difference_derivatives, rotation_entries
-from .point_geometry import profile_at
+from .network import evaluate_point
+from .point_geometry import point_geometry, profile_at, vertical_gaps
+
+#: [m] a Newton step this short ends the polish of a start: Newton's method has converged (the
+#: remaining steps, quadratically convergent, would move the point by about this much), or it
+#: makes no step (no minimum there). Measured on the 1e5 Table 9 configurations at 1/40: 3.6
+#: evaluations of D's derivatives per point instead of 5.6 (5 steps)
+STEP_TOLERANCE = 1e-12
+#: [m] two polished points of a configuration closer than this in x_w and y_w went to the same
+#: minimum (the twin check)
+SAME_MINIMUM = 1e-7
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -35,29 +50,259 @@ def _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def polish(R, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
-    """The polished wheel points (x_w, y_w) [m] of network points (x, y) (k,) of configurations
-    with rotations R (k, 3, 3) and shifts Gy (k,): from each start (the point moved by
-    ``offsets`` [m] in y_w; the first offset 0, the others tried only while no start has beaten the
-    network point), ``steps`` Newton steps; a start's end replaces the best so far if D's Hessian
-    is positive definite there, its gradient is smaller and it lies within ``max_step`` of the
-    network point. Returns the best points (k,) each."""
-    k = x.size
-    best_x, best_y = x.copy(), y.copy()
-    rot = np.empty(11)
-    for p in range(k):
-        rotation_entries(R[p], rot)
-        start = best = np.inf
-        for n in range(offsets.size):
-            if n > 0 and not (best >= start and np.isfinite(start)):
-                break
-            x1, y1 = x[p], y[p] + offsets[n]
-            for step in range(steps + 1):
-                minimum, gradient, dx, dy = _gradient_step(rot, gy[p], x1, y1, wheel, rail, r0, max_step)
-                if n == 0 and step == 0:
-                    start = best = gradient                         # at the network's own point
-                if step < steps:
-                    x1, y1 = x1 + dx, y1 + dy
-            if minimum and gradient < best and np.hypot(x1 - x[p], y1 - y[p]) < max_step:
-                best_x[p], best_y[p], best = x1, y1, gradient
+def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
+    """The polished wheel point (x_w, y_w) [m] of the network point (x, y) of a configuration with
+    rotation entries ``rot`` (diff_search.rotation_entries) and shift Gy [m]: from each start (the
+    point moved by ``offsets`` [m] in y_w; the first offset 0, the others tried only while no start
+    has beaten the network point), at most ``steps`` Newton steps on (D_x, D_y) = 0 (eq 36), fewer
+    once a step is below STEP_TOLERANCE; a start's end
+    replaces the best so far if D's Hessian is positive definite there (eq 38), its gradient is
+    smaller and it lies within ``max_step`` of the network point. ``wheel``, ``rail``: the tables'
+    kernel arrays (the rail's for its slope)."""
+    best_x, best_y = x, y
+    start = best = np.inf
+    for n in range(offsets.size):
+        if n > 0 and not (best >= start and np.isfinite(start)):
+            break
+        x1, y1 = x, y + offsets[n]
+        for step in range(steps + 1):
+            minimum, gradient, dx, dy = _gradient_step(rot, gy, x1, y1, wheel, rail, r0, max_step)
+            if n == 0 and step == 0:
+                start = best = gradient                         # at the network's own point
+            if step < steps:
+                if np.hypot(dx, dy) <= STEP_TOLERANCE:
+                    break                                       # converged (or no step): the rest would stay
+                x1, y1 = x1 + dx, y1 + dy
+        if minimum and gradient < best and np.hypot(x1 - x, y1 - y) < max_step:
+            best_x, best_y, best = x1, y1, gradient
     return best_x, best_y
+
+
+@njit(cache=True, nogil=True)
+def rotation(yaw, roll, R):
+    """[R2] of eq (8), R2 = Rz(alpha) Rx(beta), into R (3, 3) (base.rotation_matrix, one
+    configuration)."""
+    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(roll), np.sin(roll)
+    R[0, 0], R[0, 1], R[0, 2] = ca, -sa * cb, sa * sb
+    R[1, 0], R[1, 1], R[1, 2] = sa, ca * cb, -ca * sb
+    R[2, 0], R[2, 1], R[2, 2] = 0.0, sb, cb
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def network_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel,
+                   rail_slope, r0):
+    """The networks' (polished) minima of configurations first..last-1 (Gy, alpha, beta [m, rad,
+    rad] of the wheel ``side``, +1 left, -1 right), steps 1-3 of nn.py's module docstring: their
+    configuration indices (m,) in increasing order, (x_w, y_w) (m,) [m], each configuration's in
+    the order of its network's outputs, and which of the configurations have none (outside the
+    trained ranges widened by ``tolerance`` of their spans, or a count without a network)
+    (last - first,). ``model``: NetworkModel.kernel_array; ``classifier``: the classifier's packed
+    array; ``steps``, ``offsets``, ``max_step``: :func:`polish`'s (no polish with 0 steps)."""
+    size = int(model[6])
+    most = 0
+    for k in range(size):
+        if model[8 + k] >= 0.0:
+            most = k
+    index = np.empty((last - first) * most, dtype=np.int64)
+    x, y = np.empty(index.size), np.empty(index.size)
+    unusable = np.zeros(last - first, dtype=np.bool_)
+    # scratch: inputs, scaled inputs, [R2] and its entries, the network's outputs, its hidden
+    # layer, and per point the network's and the polished (x_w, y_w)
+    work = np.empty(26 + 6 * most + int(model[7]))
+    phi, u, R, rot = work[0:3], work[3:6], work[6:15].reshape((3, 3)), work[15:26]
+    out, net_x, net_y = work[26:26 + 2 * most], work[26 + 2 * most:26 + 3 * most], work[26 + 3 * most:26 + 4 * most]
+    best_x, best_y, hidden = work[26 + 4 * most:26 + 5 * most], work[26 + 5 * most:26 + 6 * most], work[26 + 6 * most:]
+    order, twin = np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
+    count = 0
+    for c in range(first, last):
+        # the left wheel with alpha >= 0 (training_data's symmetries): x_w = sx x, y_w = side y
+        mapped_yaw = side * yaw[c]
+        sx = -1.0 if mapped_yaw < 0.0 else 1.0
+        phi[0], phi[1], phi[2] = abs(mapped_yaw), side * roll[c], side * gy[c]
+        inside = True
+        for i in range(3):
+            span = tolerance * (model[3 + i] - model[i])
+            inside = inside and model[i] - span <= phi[i] <= model[3 + i] + span
+        if not inside:
+            unusable[c - first] = True
+            continue
+        k = count_at(classifier, phi[0], phi[1], phi[2])                 # step 1
+        if not (k < size and model[8 + k] >= 0.0):
+            unusable[c - first] = True
+            continue
+        block = int(model[8 + k])
+        for i in range(3):                                                 # eq (55) scaled to [-1, 1]
+            u[i] = 2.0 * (phi[i] - model[i]) / (model[3 + i] - model[i]) - 1.0
+        evaluate_point(model, block + 1 + 4 * k, u, hidden, out)          # step 2
+        for j in range(k):
+            low_x, low_y = model[block + 1 + 2 * j], model[block + 2 + 2 * j]
+            high_x, high_y = model[block + 1 + 2 * k + 2 * j], model[block + 2 + 2 * k + 2 * j]
+            net_x[j] = sx * (low_x + 0.5 * (out[2 * j] + 1.0) * (high_x - low_x))
+            net_y[j] = side * (low_y + 0.5 * (out[2 * j + 1] + 1.0) * (high_y - low_y))
+            best_x[j], best_y[j] = net_x[j], net_y[j]
+        if steps > 0:                                                      # step 3
+            rotation(yaw[c], roll[c], R)
+            rotation_entries(R, rot)
+            for j in range(k):
+                best_x[j], best_y[j] = polish(rot, gy[c], net_x[j], net_y[j], steps, offsets, max_step, wheel,
+                                              rail_slope, r0)
+            # points that went to the same minimum as another of their configuration keep the
+            # network's positions (neighbours in the order of y_w, stable)
+            for j in range(k):
+                twin[j] = False
+                m = j
+                while m > 0 and best_y[order[m - 1]] > best_y[j]:
+                    order[m] = order[m - 1]
+                    m -= 1
+                order[m] = j
+            for m in range(1, k):
+                a, b = order[m - 1], order[m]
+                if abs(best_y[b] - best_y[a]) < SAME_MINIMUM and abs(best_x[b] - best_x[a]) < SAME_MINIMUM:
+                    twin[a] = twin[b] = True
+            for j in range(k):
+                if twin[j]:
+                    best_x[j], best_y[j] = net_x[j], net_y[j]
+        for j in range(k):
+            index[count], x[count], y[count] = c, best_x[j], best_y[j]
+            count += 1
+    return index[:count], x[:count], y[:count], unusable
+
+
+@njit(cache=True, nogil=True)
+def gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0):
+    """vertical_gaps (point_geometry.py; eqs 9, 35, 52) at the minima (x_w, y_w) (m,) of
+    configurations ``index`` (m,) (increasing; Gy, alpha, beta per configuration), and the
+    configurations with a point off the wheel or above no rail marked in ``unusable`` (the flags
+    of the configurations from ``first`` on)."""
+    m = index.size
+    R = np.empty((m, 3, 3))
+    shifts = np.empty(m)
+    for p in range(m):
+        if p == 0 or index[p] != index[p - 1]:
+            rotation(yaw[index[p]], roll[index[p]], R[p])
+        else:
+            R[p] = R[p - 1]
+        shifts[p] = gy[index[p]]
+    p_w, rail_xy, gap, r, dr, b, db = vertical_gaps(R, shifts, x, y, wheel, rail, r0)
+    for p in range(m):
+        if not np.isfinite(gap[p]):
+            unusable[index[p] - first] = True
+    return p_w, rail_xy, gap, r, dr, b, db
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_slope, rail, rail_slope,
+                   r0, window, wheel_domain, rail_domain):
+    """base.points_from_minima, compiled: the contact points at minima (x_w, y_w) (m,) [m] of D
+    (eq 34) of configurations ``index`` (m,) (increasing; Gy, alpha, beta and, with ``has_gz``,
+    Gz per configuration, of the wheel ``side``). The rail point is the one below the wheel point
+    along k_r (eq 35); the penetration is the normal indentation of eqs (50)-(53),
+    p = -(p_v + Gz) / sqrt(1 + b'^2), positive when overlapping. Without a vertical position Gz is
+    chosen per configuration so that its deepest minimum just touches (penetration 0 there,
+    negative at the others) and every minimum is returned; with one only the overlapping ones
+    are (eq 54). Configurations flagged in ``unusable`` (from ``first`` on), and those with a
+    point off the profiles (flagged here), have none. Returns the fields of ContactPoints
+    (config, wheel, rail, penetration, contact_angle, rolling_radius, normal, wheel_curvature,
+    rail_curvature), each configuration's points in the order of |y_r|; the tables' kernel arrays
+    and the curvature window as for point_geometry.point_geometry."""
+    p_w, rail_xy, gap, r, dr, b, db = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
+    m = index.size
+    chosen = np.empty(m, dtype=np.int64)
+    penetration = np.empty(m)
+    count = 0
+    p = 0
+    while p < m:
+        c, end = index[p], p
+        while end < m and index[end] == c:
+            end += 1
+        if not unusable[c - first]:
+            height = gz[c]
+            if not has_gz:                                                  # the deepest touches
+                height = np.inf
+                for q in range(p, end):
+                    height = min(height, gap[q])
+                height = -height
+            start = count
+            for q in range(p, end):
+                depth = -(gap[q] + height) / np.sqrt(1.0 + db[q] ** 2)       # eqs (50), (53)
+                if has_gz and not depth >= 0.0:                             # eq (54)
+                    continue
+                # in the order of |y_r| (stable)
+                slot = count
+                while slot > start and abs(rail_xy[chosen[slot - 1], 1]) > abs(rail_xy[q, 1]):
+                    chosen[slot], penetration[slot] = chosen[slot - 1], penetration[slot - 1]
+                    slot -= 1
+                chosen[slot], penetration[slot] = q, depth
+                count += 1
+        p = end
+    config = np.empty(count, dtype=np.int64)
+    wheel_point, rail_point = np.empty((count, 3)), np.empty((count, 3))
+    angle = np.empty(count)
+    given = np.empty((4, count))                                            # r, r', b, b'
+    for i in range(count):
+        q = chosen[i]
+        config[i] = index[q]
+        wheel_point[i, 0], wheel_point[i, 1], wheel_point[i, 2] = p_w[q, 0], p_w[q, 1], p_w[q, 2]
+        rail_point[i, 0], rail_point[i, 1], rail_point[i, 2] = rail_xy[q, 0], rail_xy[q, 1], b[q]
+        given[0, i], given[1, i], given[2, i], given[3, i] = r[q], dr[q], b[q], db[q]
+        angle[i] = np.arctan(side * db[q])
+    radius, _, _, _, normal, wheel_curvature, rail_curvature = point_geometry(
+        wheel_point[:, 1].copy(), rail_point[:, 1].copy(), True, given[0], given[1], given[2], given[3], wheel,
+        wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+    return (config, wheel_point, rail_point, penetration[:count].copy(), angle, radius, normal, wheel_curvature,
+            rail_curvature)
+
+
+@njit(cache=True, nogil=True)
+def overlapping(first, index, x, y, gy, yaw, roll, gz, unusable, wheel, rail, r0):
+    """base.overlapping_minima, compiled: the configurations and y_w [m] of the minima (x_w, y_w)
+    of D that :func:`contact_points` would return with a vertical position (eq 54: p_v + Gz <= 0),
+    without the contact points; ``first`` and ``unusable`` as there."""
+    _, _, gap, _, _, _, _ = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
+    keep = np.zeros(index.size, dtype=np.bool_)
+    for p in range(index.size):
+        keep[p] = not unusable[index[p] - first] and gap[p] + gz[index[p]] <= 0.0
+    return index[keep], y[keep]
+
+
+@njit(cache=True, nogil=True)
+def find_points(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, tolerance, steps, offsets, max_step,
+                wheel, wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain):
+    """The NN backend's contact points of configurations first..last-1 (Gy, alpha, beta and, with
+    ``has_gz``, Gz): :func:`network_minima`, then :func:`contact_points`. Returns the fields of
+    ContactPoints and the configurations the networks do not answer (those with a point off the
+    profiles among them), for DIFF."""
+    index, x, y, unusable = network_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps,
+                                           offsets, max_step, wheel, rail_slope, r0)
+    points = contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_slope, rail,
+                            rail_slope, r0, window, wheel_domain, rail_domain)
+    return points + (np.nonzero(unusable)[0] + first,)
+
+
+@njit(cache=True, nogil=True)
+def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, tolerance, steps, offsets, max_step,
+               wheel, wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain):
+    """The NN backend's region seeds (:func:`overlapping`) of configurations with a vertical
+    position, arguments as :func:`find_points` (the last four unused): the configurations and
+    y_w [m] of the overlapping minima, and the configurations the networks do not answer."""
+    index, x, y, unusable = network_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps,
+                                           offsets, max_step, wheel, rail_slope, r0)
+    seed_index, seed_y = overlapping(first, index, x, y, gy, yaw, roll, gz, unusable, wheel, rail, r0)
+    return seed_index, seed_y, np.nonzero(unusable)[0] + first
+
+
+def blocks(kernel, inputs: tuple, arguments: tuple, n: int) -> tuple:
+    """``kernel(first, last, *inputs, *arguments)`` (a kernel of this module's kind, returning
+    arrays) of the configurations first..last-1 of n, over the blocks of diff.in_blocks (shared
+    by threads), each result joined over the blocks: the NN and TABLE backends' calls."""
+    parts = in_blocks(lambda chunk: kernel(chunk.start, chunk.stop, *inputs, *arguments), n)
+    if len(parts) == 1:
+        return parts[0]
+    return tuple(np.concatenate(arrays) for arrays in zip(*parts)) if parts else kernel(0, 0, *inputs, *arguments)
+
+
+def inputs(config) -> tuple:
+    """A base.Configuration as the kernels' arguments: Gy, alpha, beta, Gz (Gy where there is
+    none), whether there is a Gz, the side."""
+    gy, gz = config.lateral_displacement, config.vertical_position
+    return gy, config.yaw, config.roll, gy if gz is None else gz, gz is not None, config.side

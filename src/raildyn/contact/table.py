@@ -14,9 +14,11 @@ tests/unit/contact/test_diff.py) halves the table and serves the right wheel:
 How a configuration is answered. In a cell whose 8 corner nodes have the same number of minima
 (the great majority), each minimum's (x_w, y_w) is interpolated -- along Gy, which moves the
 contact fastest, by the C1 cubic of Catmull & Rom on 4 nodes when the 4 nodes of that line have
-the same number of minima (else linearly), then linearly in alpha and beta -- and
-:func:`~raildyn.contact.base.points_from_minima` computes the penetration (eqs 50-54), rail
-point, normal and curvatures from the interpolated wheel point exactly as for DIFF. The position
+the same number of minima (else linearly), then linearly in alpha and beta -- and the
+penetration (eqs 50-54), rail point, normal and curvatures are computed from the interpolated
+wheel point exactly as for DIFF (:func:`~raildyn.contact.nn_polish.contact_points`, the compiled
+counterpart of :func:`~raildyn.contact.base.points_from_minima`; the whole lookup runs compiled,
+one configuration at a time: :func:`find_points`). The position
 is the only thing interpolated, so the penetration is an exact, affine function of Gz, and its
 error is of second order in the position's (D is stationary there, eq 36). The Gy interpolation
 of each line depends on that line's nodes only, so the interpolated points are continuous across
@@ -31,7 +33,8 @@ of minima at the corners) or sweeps across the flange root faster than the grid 
 second minimum of a two-point contact is never a far-away ghost here (all are within 0.3 mm of
 the deepest on S1002/UIC60), so these cells cannot be avoided by dropping minima that cannot touch.
 Outside the table's range the configuration is computed by DIFF too and its points are marked
-``fallback=True``; nothing is extrapolated.
+``fallback=True``; nothing is extrapolated. (A configuration whose interpolated point fell off the
+profiles would also be handed to DIFF, unmarked; none of the 1e5 Table 9 configurations does.)
 
 Options (SI): the table covers |Gy| <= ``lateral_range`` (13 mm) with step ``lateral_step``
 (0.1 mm), |alpha| <= ``yaw_range`` (0.012 rad) with step ``yaw_step`` (1 mrad) and
@@ -50,12 +53,15 @@ from __future__ import annotations
 import sys
 
 import numpy as np
+from numba import njit
 
-from .base import (Configuration, ContactBackend, ContactPoints, backend_for, overlapping_minima, points_from_minima,
-                   register, vertical_gaps, with_diff_seeds)
+from . import nn_polish
+from .base import Configuration, ContactBackend, ContactPoints, register, vertical_gaps, with_diff_seeds
+from .base import backend_for
 from .cache import cached_arrays
 from .diff import chunks
 from .grid import check_lengths
+from .pair import CURVATURE_WINDOW
 
 #: bump when the layout of the cached table changes
 _TABLE_FORMAT = 1
@@ -71,12 +77,13 @@ _GAP_TOLERANCE = 0.05e-6
 _EDGE = 1e-12
 
 
-def catmull_rom_weights(t: np.ndarray) -> np.ndarray:
-    """Weights (..., 4) of the nodes i-1, i, i+1, i+2 of the C1 cubic of Catmull & Rom at
+@njit(cache=True, nogil=True)
+def catmull_rom_weights(t):
+    """Weights (4-tuple) of the nodes i-1, i, i+1, i+2 of the C1 cubic of Catmull & Rom at
     t in [0, 1] between nodes i and i+1 (uniform spacing): it passes through the nodes with the
     central-difference slopes there; error of order h^3."""
     t2, t3 = t * t, t * t * t
-    return 0.5 * np.stack([-t + 2 * t2 - t3, 2 - 5 * t2 + 3 * t3, t + 4 * t2 - 3 * t3, t3 - t2], axis=-1)
+    return 0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3), 0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (t3 - t2)
 
 
 class _Axis:
@@ -88,15 +95,6 @@ class _Axis:
     @property
     def nodes(self) -> np.ndarray:
         return self.start + self.step * np.arange(self.size)
-
-    def inside(self, value: np.ndarray) -> np.ndarray:
-        return (value >= self.start - _EDGE) & (value <= self.start + self.step * (self.size - 1) + _EDGE)
-
-    def locate(self, value: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Cell index i (value between nodes i and i+1) and the fraction t in [0, 1] within it."""
-        u = (value - self.start) / self.step
-        i = np.clip(np.floor(u).astype(int), 0, self.size - 2)
-        return i, np.clip(u - i, 0.0, 1.0)
 
 
 class _Progress:
@@ -147,6 +145,11 @@ class Table(ContactBackend):
                          (("lateral", self.lateral), ("yaw", self.yaw), ("roll", self.roll))}}
         data = cached_arrays(pair, "table", parameters, self._build)
         self._prepare(data["count"], data["minima"], data["cell_ok"])
+        #: the kernels' arguments after the configurations' (:func:`find_points`)
+        self.kernel_arguments = (self._packed, pair.wheel_table.kernel_arrays(),
+                                 pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
+                                 pair.rail_table.kernel_arrays("slope"), pair.nominal_radius, CURVATURE_WINDOW,
+                                 pair.wheel_domain, pair.rail_domain)
         self.interpolated_configurations = 0
         self.exact_configurations = 0
         self.fallback_configurations = 0
@@ -200,7 +203,7 @@ class Table(ContactBackend):
         shape = self._uniform.shape
         i, j, k = (a.ravel() for a in np.meshgrid(*(np.arange(n) for n in shape), indexing="ij"))
         half = np.full(i.size, 0.5)
-        values, count = self._interpolated_minima(i, half, j, half, k, half)
+        values, count = interpolated_minima(self._packed, i, half, j, half, k, half)
         ok = self._uniform.ravel() & (count == centre_count.ravel())
         reference = np.zeros(values.shape)
         width = min(self.width, centre_minima.shape[-2])
@@ -217,10 +220,9 @@ class Table(ContactBackend):
         return ok.reshape(shape)
 
     def _prepare(self, count: np.ndarray, minima: np.ndarray, cell_ok: np.ndarray) -> None:
-        """Flags of the lines and cells, and the minima as a flat (nodes, 2 width) array."""
+        """Flags of the lines and cells, and the table's packed array for the compiled lookup."""
         self.count = count
         self.width = minima.shape[3]
-        self._minima = minima.reshape(count.size, 2 * self.width)
         c = count.astype(int)
         # cell (i, j, k): all 8 corners have the same number of minima
         corners = c[:-1, :-1, :-1]
@@ -233,73 +235,38 @@ class Table(ContactBackend):
         # line segment (i, j, k) from Gy node i to i+1: cubic if nodes i-1 .. i+2 agree
         cubic = np.zeros(c[:-1].shape, dtype=bool)
         cubic[1:-1] = (c[:-3] == c[1:-2]) & (c[2:-1] == c[1:-2]) & (c[3:] == c[1:-2])
-        self._cubic = cubic
+        # the packed layout (one argument for the kernels): a header [start, step, size] of the
+        # Gy, alpha and beta axes and the width, then the counts (nodes), the interpolated cells'
+        # flags, the cubic segments' flags and the minima (nodes x 2 width: x_w, y_w by y_w)
+        header = [value for axis in (self.lateral, self.yaw, self.roll) for value in (axis.start, axis.step, axis.size)]
+        self._packed = np.concatenate([header, [self.width], c.ravel(), self._uniform.ravel(), cubic.ravel(),
+                                       minima.ravel()]).astype(float)
 
     # ------------------------------------------------------------------ lookup
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        index, x_w, y_w, transition, outside = self._lookup(config)
-        parts = [points_from_minima(self.pair, config, index, x_w, y_w)] if index.size else []
+        *fields, transition, outside = nn_polish.blocks(find_points, nn_polish.inputs(config), self.kernel_arguments,
+                                                        config.size)
+        self._count(config.size, transition, outside)
+        parts = [ContactPoints(config.size, *fields)] if fields[0].size or not (transition.size or outside.size) else []
         for subset, marked in ((transition, False), (outside, True)):
             if subset.size:
                 parts.append(self._by_diff(config, subset, marked))
-        if len(parts) == 1:
-            return parts[0]
-        if not parts:
-            return points_from_minima(self.pair, config, np.zeros(0, int), np.zeros(0), np.zeros(0))
-        return ContactPoints.concatenate(parts, config.size)
+        return parts[0] if len(parts) == 1 else ContactPoints.concatenate(parts, config.size)
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where the table
         hands a configuration to it, without assembling their contact points."""
         self.calls += 1
         self.configurations += config.size
-        index, x_w, y_w, transition, outside = self._lookup(config)
-        return with_diff_seeds(self.pair, config, *overlapping_minima(self.pair, config, index, x_w, y_w), transition,
-                               outside)
+        index, y_w, transition, outside = nn_polish.blocks(find_seeds, nn_polish.inputs(config), self.kernel_arguments,
+                                                           config.size)
+        self._count(config.size, transition, outside)
+        return with_diff_seeds(self.pair, config, index, y_w, transition, outside)
 
-    def _lookup(self, config: Configuration):
-        """The interpolated minima (configuration indices, x_w, y_w [m]) of the configurations in
-        interpolated cells, and the configurations the table hands to DIFF: in transition cells,
-        and outside its range (marked as a fall-back). Counts them."""
-        side = config.side
-        gy, yaw, roll = side * config.lateral_displacement, np.abs(config.yaw), side * config.roll
-        inside = self.lateral.inside(gy) & self.yaw.inside(yaw) & self.roll.inside(roll)
-        i, t = self.lateral.locate(gy)
-        j, p = self.yaw.locate(yaw)
-        k, q = self.roll.locate(roll)
-        uniform = inside & self._uniform[i, j, k]
-        chosen = np.nonzero(uniform)[0]
-        index, x_w, y_w = np.zeros(0, int), np.zeros(0), np.zeros(0)
-        if chosen.size:
-            values, count = self._interpolated_minima(i[chosen], t[chosen], j[chosen], p[chosen], k[chosen], q[chosen])
-            row, slot = np.nonzero(np.arange(self.width) < count[:, None])
-            # back from the stored half (alpha >= 0, left wheel) by the symmetries of section 3.1.1
-            sign_x = side * np.where(config.yaw[chosen] < 0.0, -1.0, 1.0)
-            index, x_w, y_w = chosen[row], values[row, slot, 0] * sign_x[row], values[row, slot, 1] * side
-        transition = np.nonzero(inside & ~uniform)[0]
-        outside = np.nonzero(~inside)[0]
-        self.interpolated_configurations += chosen.size
+    def _count(self, n: int, transition: np.ndarray, outside: np.ndarray) -> None:
+        self.interpolated_configurations += n - transition.size - outside.size
         self.exact_configurations += transition.size
         self.fallback_configurations += outside.size
-        return index, x_w, y_w, transition, outside
-
-    def _interpolated_minima(self, i, t, j, p, k, q) -> tuple[np.ndarray, np.ndarray]:
-        """The interpolated (x_w, y_w) (m, width, 2) [m] of the stored half (left wheel, alpha >= 0)
-        in cells (i, j, k) at fractions (t, p, q) along (Gy, alpha, beta), and the number of
-        minima (m,) of those cells (the unused slots hold zeros)."""
-        m = i.size
-        gy_nodes = np.clip(i[:, None] + np.arange(-1, 3), 0, self.lateral.size - 1)            # (m, 4)
-        cubic = self._cubic[i[:, None, None], j[:, None, None] + [[0], [1]], k[:, None, None] + [[0, 1]]]  # (m, 2, 2)
-        linear = np.zeros((m, 4))
-        linear[:, 1], linear[:, 2] = 1.0 - t, t
-        w_gy = np.where(cubic[:, None], catmull_rom_weights(t)[:, :, None, None], linear[:, :, None, None])  # (m,4,2,2)
-        w_yaw = np.stack([1.0 - p, p], axis=-1)[:, None, :, None]
-        w_roll = np.stack([1.0 - q, q], axis=-1)[:, None, None, :]
-        weights = (w_gy * w_yaw * w_roll).reshape(m, 16)
-        nodes = ((gy_nodes[:, :, None, None] * self.yaw.size + j[:, None, None, None] + np.arange(2)[:, None])
-                 * self.roll.size + k[:, None, None, None] + np.arange(2)).reshape(m, 16)
-        values = np.einsum("mc,mcv->mv", weights, self._minima[nodes]).reshape(m, self.width, 2)
-        return values, self.count[i, j, k].astype(int)
 
     def _by_diff(self, config: Configuration, subset, marked: bool) -> ContactPoints:
         """DIFF's points of configurations ``subset``, numbered as in ``config``."""
@@ -311,3 +278,118 @@ class Table(ContactBackend):
         points.n_configurations = config.size
         points.fallback[:] = marked
         return points
+
+
+# ----------------------------------------------------------------------------- compiled
+_HEADER = 10  # the packed array's header (Table._prepare)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _interpolate(table, i, t, j, p, k, q, out):
+    """The interpolated (x_w, y_w) of the stored half (left wheel, alpha >= 0) of the packed
+    ``table`` in cell (i, j, k) at fractions (t, p, q) along (Gy, alpha, beta), into ``out``
+    (2 width: x_w, y_w of each minimum by y_w, zeros in the unused slots) [m]: along Gy the
+    Catmull-Rom cubic on the nodes i-1 .. i+2 where its segment is flagged cubic (else linear),
+    then linear in alpha and beta. Returns the cell's number of minima."""
+    size_gy, size_yaw, size_roll, width = int(table[2]), int(table[5]), int(table[8]), int(table[9])
+    counts = _HEADER
+    cubic = counts + size_gy * size_yaw * size_roll + (size_gy - 1) * (size_yaw - 1) * (size_roll - 1)
+    minima = cubic + (size_gy - 1) * size_yaw * size_roll
+    spline = catmull_rom_weights(t)
+    for v in range(2 * width):
+        out[v] = 0.0
+    for a in range(4):
+        node_gy = min(max(i - 1 + a, 0), size_gy - 1)
+        for dj in range(2):
+            for dk in range(2):
+                if table[cubic + (i * size_yaw + j + dj) * size_roll + k + dk] != 0.0:
+                    w = spline[a]
+                else:
+                    w = 1.0 - t if a == 1 else (t if a == 2 else 0.0)
+                w = w * (p if dj == 1 else 1.0 - p) * (q if dk == 1 else 1.0 - q)
+                node = minima + ((node_gy * size_yaw + j + dj) * size_roll + k + dk) * 2 * width
+                for v in range(2 * width):
+                    out[v] += w * table[node + v]
+    return int(table[counts + (i * size_yaw + j) * size_roll + k])
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _locate(table, axis, value):
+    """Whether ``value`` lies on the axis (0 Gy, 1 alpha, 2 beta) of the packed table (with
+    _EDGE of slack), its cell i (value between nodes i and i+1) and the fraction t in [0, 1]."""
+    start, step, size = table[3 * axis], table[3 * axis + 1], int(table[3 * axis + 2])
+    inside = start - _EDGE <= value <= start + step * (size - 1) + _EDGE
+    u = (value - start) / step
+    i = min(max(int(np.floor(u)), 0), size - 2)
+    return inside, i, min(max(u - i, 0.0), 1.0)
+
+
+@njit(cache=True, nogil=True)
+def interpolated_minima(table, i, t, j, p, k, q):
+    """:func:`_interpolate` in cells (i, j, k) (m,) at fractions (t, p, q) (m,): (x_w, y_w)
+    (m, width, 2) [m] and the cells' numbers of minima (m,)."""
+    width = int(table[9])
+    values = np.empty((i.size, 2 * width))
+    count = np.empty(i.size, dtype=np.int64)
+    for n in range(i.size):
+        count[n] = _interpolate(table, i[n], t[n], j[n], p[n], k[n], q[n], values[n])
+    return values.reshape((i.size, width, 2)), count
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def table_minima(first, last, gy, yaw, roll, side, table):
+    """The interpolated minima of configurations first..last-1 (Gy, alpha, beta [m, rad, rad] of
+    the wheel ``side``) in the packed ``table``, mapped back from the stored half by the
+    symmetries of section 3.1.1: their configuration indices (m,) in increasing order and
+    (x_w, y_w) (m,) [m]; and per configuration (last - first,) 0 where interpolated, 1 in a cell
+    the table hands to DIFF, 2 outside the table."""
+    width = int(table[9])
+    index = np.empty((last - first) * width, dtype=np.int64)
+    x, y = np.empty(index.size), np.empty(index.size)
+    handed = np.zeros(last - first, dtype=np.int8)
+    size_yaw, size_roll = int(table[5]), int(table[8])
+    uniform = _HEADER + int(table[2]) * size_yaw * size_roll
+    out = np.empty(2 * width)
+    count = 0
+    for c in range(first, last):
+        on_gy, i, t = _locate(table, 0, side * gy[c])
+        on_yaw, j, p = _locate(table, 1, abs(yaw[c]))
+        on_roll, k, q = _locate(table, 2, side * roll[c])
+        if not (on_gy and on_yaw and on_roll):
+            handed[c - first] = 2
+            continue
+        if table[uniform + (i * (size_yaw - 1) + j) * (size_roll - 1) + k] == 0.0:
+            handed[c - first] = 1
+            continue
+        m = _interpolate(table, i, t, j, p, k, q, out)
+        sign_x = side * (-1.0 if yaw[c] < 0.0 else 1.0)
+        for s in range(m):
+            index[count], x[count], y[count] = c, out[2 * s] * sign_x, out[2 * s + 1] * side
+            count += 1
+    return index[:count], x[:count], y[:count], handed
+
+
+@njit(cache=True, nogil=True)
+def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, wheel, wheel_slope, rail, rail_slope, r0, window,
+                wheel_domain, rail_domain):
+    """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
+    ``has_gz``, Gz; nn_polish.inputs): :func:`table_minima`, then nn_polish.contact_points.
+    Returns the fields of ContactPoints, the configurations handed to DIFF inside the table (and
+    the rare ones with an interpolated point off the profiles) and those outside it."""
+    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table)
+    unusable = handed != 0
+    points = nn_polish.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
+                                      wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+    return points + (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first)
+
+
+@njit(cache=True, nogil=True)
+def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, wheel, wheel_slope, rail, rail_slope, r0, window,
+               wheel_domain, rail_domain):
+    """TABLE's region seeds (nn_polish.overlapping) of configurations with a vertical position,
+    arguments as :func:`find_points`: the configurations and y_w [m] of the overlapping minima,
+    and the configurations handed to DIFF, as there."""
+    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table)
+    unusable = handed != 0
+    seed_index, seed_y = nn_polish.overlapping(first, index, x, y, gy, yaw, roll, gz, unusable, wheel, rail, r0)
+    return seed_index, seed_y, np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first

@@ -11,7 +11,7 @@ import pytest
 from raildyn import OptionError
 from raildyn.contact import WheelRailPair, backend_for
 from raildyn.contact.metrics import global_error, touching_height
-from raildyn.contact.table import Table, catmull_rom_weights
+from raildyn.contact.table import Table, catmull_rom_weights, interpolated_minima
 
 MM = 1e-3
 SMALL = {"lateral_range": 8 * MM, "lateral_step": 0.1 * MM, "yaw_range": 0.004, "yaw_step": 0.001,
@@ -40,11 +40,29 @@ def pressed_in(diff, gy, yaw, roll, seed, depth=0.3 * MM, side="left"):
 def test_catmull_rom_reproduces_cubics():
     # the Catmull-Rom cubic is exact for polynomials of degree <= 2 and interpolates the nodes
     t = np.linspace(0.0, 1.0, 11)
-    w = catmull_rom_weights(t)
+    w = np.array([catmull_rom_weights(s) for s in t])
     nodes = np.arange(-1.0, 3.0)
     for f in (lambda s: 1.0 + 0 * s, lambda s: 2 * s - 1, lambda s: s**2 - 3 * s):
         assert np.allclose(w @ f(nodes), f(t), atol=1e-14)
     assert np.allclose(w[0], [0, 1, 0, 0]) and np.allclose(w[-1], [0, 0, 1, 0])
+
+
+def test_interpolation_passes_through_diff_minima_at_the_nodes(setup):
+    """At a cell's corner nodes (fractions 0 or 1) the interpolant is DIFF's own minima there, by
+    y_w, computed again here."""
+    pair, table, diff = setup
+    rng = np.random.default_rng(13)
+    cells = np.argwhere(table._uniform)
+    for i, j, k in cells[rng.choice(cells.shape[0], 40, replace=False)]:
+        for di, dj, dk in ((0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 1)):
+            values, count = interpolated_minima(table.kernel_arguments[0], np.array([i]), np.array([float(di)]),
+                                                np.array([j]), np.array([float(dj)]), np.array([k]),
+                                                np.array([float(dk)]))
+            node = [axis.nodes[n + d] for axis, n, d in ((table.lateral, i, di), (table.yaw, j, dj), (table.roll, k, dk))]
+            exact = diff.find(*node)
+            order = np.argsort(exact.wheel[:, 1])
+            assert count[0] == exact.size
+            assert np.allclose(values[0, :count[0]], exact.wheel[order, :2], rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("side", ["left", "right"])

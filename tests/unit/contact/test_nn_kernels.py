@@ -1,0 +1,140 @@
+"""The compiled kernels of the NN and TABLE backends against their definitions: the rational tanh
+against numpy's, the compiled network against the double-precision one (with a bound from the
+tanh error), the line classifier against its band rule, [R2] against eq (8), the contact-point
+assembly against base.points_from_minima and base.overlapping_minima on the same minima, the
+Newton polish against DIFF's minima (an independent search, eq 47), and the threaded path of a
+large batch against one configuration at a time."""
+
+import numpy as np
+import pytest
+
+from raildyn.contact import WheelRailPair, backend_for, nn_polish
+from raildyn.contact.base import make_configuration, overlapping_minima, points_from_minima, rotation_matrix
+from raildyn.contact.classify import LineClassifier
+from raildyn.contact.diff_search import rotation_entries
+from raildyn.contact.metrics import table_9_sample, touching_height
+from raildyn.contact.network import Layout, evaluate, evaluate_packed, fast_tanh, pack
+from raildyn.contact.pair import CURVATURE_WINDOW
+
+MM = 1e-3
+PAIR = WheelRailPair(laying_angle=1 / 40)
+FIELDS = ("config", "wheel", "rail", "penetration", "contact_angle", "rolling_radius", "normal", "wheel_curvature",
+          "rail_curvature")
+
+
+def test_fast_tanh_is_accurate_to_float32():
+    x = np.concatenate([np.linspace(-20.0, 20.0, 400_001), [0.0, 1e-300, -1e-10]])
+    approximation = np.array([fast_tanh(v) for v in x])
+    assert np.max(np.abs(approximation - np.tanh(x))) < 2.6e-8       # half a float32 ulp at 1: 3e-8
+    assert np.array_equal(np.array([fast_tanh(-v) for v in x]), -approximation)     # odd
+    assert fast_tanh(0.0) == 0.0 and fast_tanh(-1e-10) == pytest.approx(-1e-10, rel=1e-7)
+
+
+def test_compiled_network_is_the_double_precision_network_with_float32_weights():
+    """|y - y_exact| <= sum_j |W2_oj| |tanh error| (the only approximation; the float32 rounding of
+    the weights is shared), plus round-off."""
+    layout = Layout(3, 37, 5)
+    rng = np.random.default_rng(3)
+    w = layout.initial(rng) * 3.0
+    u = rng.uniform(-1.0, 1.0, (2000, 3))
+    rounded = w.astype(np.float32).astype(float)
+    exact = evaluate(layout, rounded, u)
+    bound = np.abs(layout.unpack(rounded)[2]).sum(axis=1) * 2.6e-8 + 1e-13
+    assert np.all(np.abs(evaluate_packed(pack(layout, w), u) - exact) <= bound)
+
+
+def test_line_classifier_follows_its_bands():
+    """k is the count of the last band (in increasing order of count) whose lines hold gy, else 1."""
+    bands = LineClassifier([3, 2, 2], [[-0.001, -0.4], [-0.004, -0.5], [0.003, -0.5]],
+                           [[0.001, -0.4], [0.002, -0.5], [0.006, -0.5]])
+    rng = np.random.default_rng(4)
+    beta, gy = rng.uniform(-0.01, 0.01, 5000), rng.uniform(-0.01, 0.01, 5000)
+    expected = np.ones(beta.size, dtype=int)
+    for count in (2, 3):
+        for c, (a0, b0), (a1, b1) in zip(bands.band_counts, bands.low_lines, bands.high_lines):
+            if c == count:
+                expected[(gy >= a0 + b0 * beta) & (gy <= a1 + b1 * beta)] = c
+    assert np.array_equal(bands.predict(None, beta, gy), expected)
+    assert {1, 2, 3} <= set(expected)
+
+
+def test_rotation_is_eq_8():
+    yaw, roll = np.array([0.0, 0.01, -0.003]), np.array([0.0, -0.002, 0.007])
+    R = np.empty((3, 3))
+    for a, b, reference in zip(yaw, roll, rotation_matrix(yaw, roll)):
+        nn_polish.rotation(a, b, R)
+        assert np.allclose(R, reference, rtol=0, atol=1e-16)
+
+
+def _kernel_tables(pair):
+    return (pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
+            pair.rail_table.kernel_arrays("slope"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
+            pair.rail_domain)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+@pytest.mark.parametrize("pressed", [False, True])
+def test_contact_points_are_base_points_from_minima(side, pressed):
+    """The same minima (DIFF's, plus one off the wheel profile) give base.points_from_minima's
+    points (the definition, numpy glue on the same compiled profile kernels) and
+    base.overlapping_minima's seeds; the configuration with the off-profile point has none and
+    is flagged."""
+    gy, yaw, roll = table_9_sample(300, seed=5)
+    sign = 1.0 if side == "left" else -1.0
+    gy, roll = sign * gy, sign * roll
+    diff = backend_for("DIFF", PAIR)
+    free = diff.find(gy, yaw, roll, side=side)
+    gz = touching_height(free, yaw, roll) - np.random.default_rng(6).uniform(0.0, 0.3 * MM, gy.size) if pressed else None
+    index, x, y = free.config.copy(), free.wheel[:, 0].copy(), free.wheel[:, 1].copy()
+    off = index == 7
+    y[off] = sign * 0.9                                      # beyond the wheel's profile
+    config = make_configuration(gy, yaw, roll, gz, side)
+    keep = index != 7
+    reference = points_from_minima(PAIR, config, index[keep], x[keep], y[keep])
+    unusable = np.zeros(gy.size, dtype=bool)
+    inputs = nn_polish.inputs(config)
+    got = nn_polish.contact_points(0, index, x, y, *inputs, unusable, *_kernel_tables(PAIR))
+    assert unusable[7] and unusable.sum() == 1
+    for name, value in zip(FIELDS, got):
+        expected = getattr(reference, name)
+        assert value.shape == expected.shape
+        assert np.allclose(value, expected, rtol=1e-14, atol=1e-15), name
+    if pressed:
+        unusable = np.zeros(gy.size, dtype=bool)
+        seeds = nn_polish.overlapping(0, index, x, y, *inputs[:4], unusable, PAIR.wheel_table.kernel_arrays(),
+                                      PAIR.rail_table.kernel_arrays(), PAIR.nominal_radius)
+        expected = overlapping_minima(PAIR, config, index[keep], x[keep], y[keep])
+        assert unusable[7] and np.array_equal(seeds[0], expected[0]) and np.array_equal(seeds[1], expected[1])
+
+
+def test_polish_reaches_diff_minima():
+    """From DIFF's minima (roots of eq 47, an independent search) moved by 20 um in x_w and y_w,
+    the Newton polish on eq (36) returns to them."""
+    gy, yaw, roll = table_9_sample(200, seed=8)
+    points = backend_for("DIFF", PAIR).find(gy, yaw, roll)
+    R, rot = np.empty((3, 3)), np.empty(11)
+    offsets = np.array([0.0, -2.5 * MM, 2.5 * MM])
+    wheel, rail = PAIR.wheel_table.kernel_arrays(), PAIR.rail_table.kernel_arrays("slope")
+    error = []
+    for c, (x, y, _) in zip(points.config, points.wheel):
+        nn_polish.rotation(yaw[c], roll[c], R)
+        rotation_entries(R, rot)
+        px, py = nn_polish.polish(rot, gy[c], x + 0.02 * MM, y - 0.02 * MM, 5, offsets, 6 * MM, wheel, rail,
+                                  PAIR.nominal_radius)
+        error.append(max(abs(px - x), abs(py - y)))
+    assert np.max(error) < 1e-9
+
+
+def test_large_batches_equal_one_configuration_at_a_time():
+    """The threaded blocks of a large batch (nn_polish.blocks) give each configuration's points as
+    a call with that configuration alone, for NN and TABLE (fallbacks included: 1/20 has k = 4)."""
+    pair = WheelRailPair(laying_angle=1 / 20)
+    gy, yaw, roll = table_9_sample(1500, seed=9)
+    for method in ("NN", "TABLE"):
+        backend = backend_for(method, pair)
+        batch = backend.find(gy, yaw, roll)
+        for i in range(0, 1500, 37):
+            alone = backend.find(gy[i], yaw[i], roll[i])
+            mine = batch.config == i
+            assert np.array_equal(alone.wheel, batch.wheel[mine]) and np.array_equal(alone.normal, batch.normal[mine])
+            assert np.array_equal(alone.fallback, batch.fallback[mine])
