@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
-from raildyn.contact import WheelRailPair, backend_for, nn_polish
+from raildyn.contact import WheelRailPair, backend_for, nn_polish, point_geometry
 from raildyn.contact.base import make_configuration
 from raildyn.contact.classify import counts
 from raildyn.contact.nn import NeuralNetwork
@@ -59,7 +59,7 @@ def main() -> None:
         "network minima, no polish": lambda: nn_polish.network_minima(
             0, gy.size, *left, *networks_only.kernel_arguments[:6], *polish_tables),
         "network minima, polished": lambda: nn_polish.network_minima(0, gy.size, *left, *kernel[:6], *polish_tables),
-        "contact points": lambda: nn_polish.contact_points(0, *minima[:3], gy, yaw, roll, gy, False, 1.0,
+        "contact points": lambda: point_geometry.contact_points(0, *minima[:3], gy, yaw, roll, gy, False, 1.0,
                                                            minima[3].copy(), *kernel[6:]),
         "whole kernel": lambda: nn_polish.find_points(0, gy.size, *inputs, *kernel),
     }

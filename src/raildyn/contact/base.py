@@ -30,7 +30,7 @@ import numpy as np
 
 from ..errors import ContactError, OptionError
 from .pair import CURVATURE_WINDOW, WheelRailPair
-from .point_geometry import point_geometry
+from .point_geometry import assemble_points, point_geometry, rotations
 from .point_geometry import vertical_gaps as compiled_vertical_gaps
 
 SIDES = {"left": 1.0, "right": -1.0}
@@ -62,13 +62,9 @@ class Configuration:
 
 
 def rotation_matrix(yaw, roll) -> np.ndarray:
-    """[R2] of eq (8): R2 = Rz(alpha) Rx(beta), shape (..., 3, 3)."""
-    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(roll), np.sin(roll)
-    R = np.empty(np.broadcast(ca, cb).shape + (3, 3))
-    R[..., 0, 0], R[..., 0, 1], R[..., 0, 2] = ca, -sa * cb, sa * sb
-    R[..., 1, 0], R[..., 1, 1], R[..., 1, 2] = sa, ca * cb, -ca * sb
-    R[..., 2, 0], R[..., 2, 1], R[..., 2, 2] = 0.0, sb, cb
-    return R
+    """[R2] of eq (8): R2 = Rz(alpha) Rx(beta), shape (..., 3, 3) (compiled: point_geometry.rotations)."""
+    yaw, roll = np.broadcast_arrays(np.asarray(yaw, dtype=float), np.asarray(roll, dtype=float))
+    return rotations(np.ascontiguousarray(yaw).ravel(), np.ascontiguousarray(roll).ravel()).reshape(yaw.shape + (3, 3))
 
 
 @dataclass(frozen=True)
@@ -281,7 +277,7 @@ def points_from_minima(pair: WheelRailPair, config: Configuration, index, x_w, y
     """
     index = np.asarray(index, dtype=int)
     p_w, rail_xy, p_v, r, dr, b, db = _vertical_gaps(pair, config, index, x_w, y_w, rotation)
-    return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, db, (r, dr, b, db))
+    return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, (r, dr, b, db))
 
 
 def overlapping_minima(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None):
@@ -310,14 +306,19 @@ def with_diff_seeds(pair: WheelRailPair, config: Configuration, index, y_w, *sub
     return index[order], y_w[order]
 
 
-def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, p_v, db, profiles=None) -> ContactPoints:
+def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, p_v, profiles) -> ContactPoints:
     """The contact points of :func:`points_from_minima` from the wheel points (k, 3), the rail
-    points' (x_r, y_r) (k, 2), the vertical gaps p_v = D with Gz = 0 (k,) and the rail slopes b'
-    (k,) there (see :func:`vertical_gaps`); ``profiles`` as in :func:`make_points`."""
-    gz = config.vertical_position[index] if config.vertical_position is not None else -lowest_per_config(p_v, index, config.size)
-    penetration = -(p_v + gz) / np.sqrt(1.0 + db**2)  # eqs (50), (53)
-    points = make_points(pair, config, index, wheel, rail_xy, penetration, profiles)
-    return points if config.vertical_position is None else points.select(points.penetration >= 0.0)  # eq (54)
+    points' (x_r, y_r) (k, 2), the vertical gaps p_v = D with Gz = 0 (k,) and the profiles (r, r',
+    b, b') (k,) each there (see :func:`vertical_gaps`; compiled: point_geometry.assemble_points)."""
+    order = np.argsort(np.asarray(index, dtype=np.int64), kind="stable")   # each configuration's together
+    index, wheel, rail_xy, p_v = (np.ascontiguousarray(np.asarray(value)[order]) for value in (index, wheel, rail_xy, p_v))
+    r, dr, b, db = (np.ascontiguousarray(np.asarray(value, dtype=float)[order]) for value in profiles)
+    gz = config.vertical_position
+    return ContactPoints(config.size, *assemble_points(
+        0, index.astype(np.int64), wheel, rail_xy, p_v, r, dr, b, db, config.lateral_displacement if gz is None else gz,
+        gz is not None, config.side, np.zeros(config.size, dtype=np.bool_), pair.wheel_table.kernel_arrays(),
+        pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope"),
+        pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 
 
 def vertical_gaps(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None):
@@ -335,13 +336,6 @@ def _vertical_gaps(pair: WheelRailPair, config: Configuration, index, x_w, y_w, 
     return compiled_vertical_gaps(np.ascontiguousarray(R), np.ascontiguousarray(config.lateral_displacement[index]),
                                   x_w, y_w, pair.wheel_table.kernel_arrays(), pair.rail_table.kernel_arrays(),
                                   pair.nominal_radius)
-
-
-def lowest_per_config(values, index, n) -> np.ndarray:
-    """For each point, the smallest of ``values`` among the points of its configuration."""
-    lowest = np.full(n, np.inf)
-    np.minimum.at(lowest, index, values)
-    return lowest[index]
 
 
 def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_xy, penetration, profiles=None) -> ContactPoints:

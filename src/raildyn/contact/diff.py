@@ -150,8 +150,7 @@ class Diff(ScalarEquationBackend):
         # the contact quantities from the last evaluation of the refinement: no table is read again
         wheel = columns(t.x, t.y, -t.Q)                                    # eq (9)
         rail_xy = columns(rot.r11 * t.x + rot.r12 * t.y - rot.r13 * t.Q, t.Y)  # eq (35)
-        return points_from_gaps(self.pair, config, index, wheel, rail_xy, _gap(rot, t), t.db,
-                                (t.r, t.dr, t.b, t.db))
+        return points_from_gaps(self.pair, config, index, wheel, rail_xy, _gap(rot, t), (t.r, t.dr, t.b, t.db))
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), without assembling their

@@ -1,9 +1,8 @@
 """The NN backend's online pipeline, compiled (numba), one configuration at a time: the symmetry
 mapping, the range check, the classifier, the k-network, the Newton polish of its points and the
 twin check (:func:`network_minima`; nn.NeuralNetwork has the rules); then, shared with the TABLE
-backend, the contact quantities at the minima of D (:func:`contact_points`, :func:`overlapping`):
-the compiled counterparts of base.points_from_minima and base.overlapping_minima, built on the
-kernels of point_geometry.py.
+backend, the seeds of the contact patches at the minima of D (:func:`overlapping`, the compiled
+counterpart of base.overlapping_minima); the contact points come from point_geometry.contact_points.
 """
 
 from __future__ import annotations
@@ -15,7 +14,7 @@ from .classify import count_at
 from .diff import in_blocks
 from .diff_search import difference_derivatives, rotation_entries
 from .network import evaluate_point
-from .point_geometry import point_geometry, profile_at, vertical_gaps
+from .point_geometry import contact_points, gaps, profile_at, rotation_into
 
 #: [m] a Newton step this short ends the polish of a start: Newton's method has converged (the
 #: remaining steps, quadratically convergent, would move the point by about this much), or it
@@ -78,16 +77,6 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
     return best_x, best_y
 
 
-@njit(cache=True, nogil=True)
-def rotation(yaw, roll, R):
-    """[R2] of eq (8), R2 = Rz(alpha) Rx(beta), into R (3, 3) (base.rotation_matrix, one
-    configuration)."""
-    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(roll), np.sin(roll)
-    R[0, 0], R[0, 1], R[0, 2] = ca, -sa * cb, sa * sb
-    R[1, 0], R[1, 1], R[1, 2] = sa, ca * cb, -ca * sb
-    R[2, 0], R[2, 1], R[2, 2] = 0.0, sb, cb
-
-
 @njit(cache=True, nogil=True, error_model="numpy")
 def network_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel,
                    rail_slope, r0):
@@ -141,7 +130,7 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
             net_y[j] = side * (low_y + 0.5 * (out[2 * j + 1] + 1.0) * (high_y - low_y))
             best_x[j], best_y[j] = net_x[j], net_y[j]
         if steps > 0:                                                      # step 3
-            rotation(yaw[c], roll[c], R)
+            rotation_into(yaw[c], roll[c], R)
             rotation_entries(R, rot)
             for j in range(k):
                 best_x[j], best_y[j] = polish(rot, gy[c], net_x[j], net_y[j], steps, offsets, max_step, wheel,
@@ -166,91 +155,6 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
             index[count], x[count], y[count] = c, best_x[j], best_y[j]
             count += 1
     return index[:count], x[:count], y[:count], unusable
-
-
-@njit(cache=True, nogil=True)
-def gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0):
-    """vertical_gaps (point_geometry.py; eqs 9, 35, 52) at the minima (x_w, y_w) (m,) of
-    configurations ``index`` (m,) (increasing; Gy, alpha, beta per configuration), and the
-    configurations with a point off the wheel or above no rail marked in ``unusable`` (the flags
-    of the configurations from ``first`` on)."""
-    m = index.size
-    R = np.empty((m, 3, 3))
-    shifts = np.empty(m)
-    for p in range(m):
-        if p == 0 or index[p] != index[p - 1]:
-            rotation(yaw[index[p]], roll[index[p]], R[p])
-        else:
-            R[p] = R[p - 1]
-        shifts[p] = gy[index[p]]
-    p_w, rail_xy, gap, r, dr, b, db = vertical_gaps(R, shifts, x, y, wheel, rail, r0)
-    for p in range(m):
-        if not np.isfinite(gap[p]):
-            unusable[index[p] - first] = True
-    return p_w, rail_xy, gap, r, dr, b, db
-
-
-@njit(cache=True, nogil=True, error_model="numpy")
-def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_slope, rail, rail_slope,
-                   r0, window, wheel_domain, rail_domain):
-    """base.points_from_minima, compiled: the contact points at minima (x_w, y_w) (m,) [m] of D
-    (eq 34) of configurations ``index`` (m,) (increasing; Gy, alpha, beta and, with ``has_gz``,
-    Gz per configuration, of the wheel ``side``). The rail point is the one below the wheel point
-    along k_r (eq 35); the penetration is the normal indentation of eqs (50)-(53),
-    p = -(p_v + Gz) / sqrt(1 + b'^2), positive when overlapping. Without a vertical position Gz is
-    chosen per configuration so that its deepest minimum just touches (penetration 0 there,
-    negative at the others) and every minimum is returned; with one only the overlapping ones
-    are (eq 54). Configurations flagged in ``unusable`` (from ``first`` on), and those with a
-    point off the profiles (flagged here), have none. Returns the fields of ContactPoints
-    (config, wheel, rail, penetration, contact_angle, rolling_radius, normal, wheel_curvature,
-    rail_curvature), each configuration's points in the order of |y_r|; the tables' kernel arrays
-    and the curvature window as for point_geometry.point_geometry."""
-    p_w, rail_xy, gap, r, dr, b, db = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
-    m = index.size
-    chosen = np.empty(m, dtype=np.int64)
-    penetration = np.empty(m)
-    count = 0
-    p = 0
-    while p < m:
-        c, end = index[p], p
-        while end < m and index[end] == c:
-            end += 1
-        if not unusable[c - first]:
-            height = gz[c]
-            if not has_gz:                                                  # the deepest touches
-                height = np.inf
-                for q in range(p, end):
-                    height = min(height, gap[q])
-                height = -height
-            start = count
-            for q in range(p, end):
-                depth = -(gap[q] + height) / np.sqrt(1.0 + db[q] ** 2)       # eqs (50), (53)
-                if has_gz and not depth >= 0.0:                             # eq (54)
-                    continue
-                # in the order of |y_r| (stable)
-                slot = count
-                while slot > start and abs(rail_xy[chosen[slot - 1], 1]) > abs(rail_xy[q, 1]):
-                    chosen[slot], penetration[slot] = chosen[slot - 1], penetration[slot - 1]
-                    slot -= 1
-                chosen[slot], penetration[slot] = q, depth
-                count += 1
-        p = end
-    config = np.empty(count, dtype=np.int64)
-    wheel_point, rail_point = np.empty((count, 3)), np.empty((count, 3))
-    angle = np.empty(count)
-    given = np.empty((4, count))                                            # r, r', b, b'
-    for i in range(count):
-        q = chosen[i]
-        config[i] = index[q]
-        wheel_point[i, 0], wheel_point[i, 1], wheel_point[i, 2] = p_w[q, 0], p_w[q, 1], p_w[q, 2]
-        rail_point[i, 0], rail_point[i, 1], rail_point[i, 2] = rail_xy[q, 0], rail_xy[q, 1], b[q]
-        given[0, i], given[1, i], given[2, i], given[3, i] = r[q], dr[q], b[q], db[q]
-        angle[i] = np.arctan(side * db[q])
-    radius, _, _, _, normal, wheel_curvature, rail_curvature = point_geometry(
-        wheel_point[:, 1].copy(), rail_point[:, 1].copy(), True, given[0], given[1], given[2], given[3], wheel,
-        wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
-    return (config, wheel_point, rail_point, penetration[:count].copy(), angle, radius, normal, wheel_curvature,
-            rail_curvature)
 
 
 @njit(cache=True, nogil=True)

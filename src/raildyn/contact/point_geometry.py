@@ -1,5 +1,5 @@
-"""The profile quantities a contact point carries, compiled (numba): base.vertical_gaps' and
-base.make_points' arithmetic.
+"""The profile quantities a contact point carries, compiled (numba): base.vertical_gaps',
+base.make_points' and base.points_from_minima's arithmetic, and [R2] of eq (8).
 
 At a wheel point y_w and the rail point y_r below it (eq 35): the radius r and slope r', the rail
 height b and slope b' (the profile tables, with their exact fallback), the rail normal of eq (17),
@@ -86,3 +86,119 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
         b[i], db[i], _ = profile_at(rail, rail_xy[i, 1])
         gap[i] = p[2] - b[i]
     return p_w, rail_xy, gap, r, dr, b, db
+
+
+@njit(cache=True, nogil=True)
+def rotation_into(yaw, roll, R):
+    """[R2] of eq (8), R2 = Rz(alpha) Rx(beta), of one configuration (alpha, beta [rad]) into R
+    (3, 3)."""
+    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(roll), np.sin(roll)
+    R[0, 0], R[0, 1], R[0, 2] = ca, -sa * cb, sa * sb
+    R[1, 0], R[1, 1], R[1, 2] = sa, ca * cb, -ca * sb
+    R[2, 0], R[2, 1], R[2, 2] = 0.0, sb, cb
+
+
+@njit(cache=True, nogil=True)
+def rotations(yaw, roll):
+    """:func:`rotation_into` of configurations (n,): (n, 3, 3)."""
+    R = np.empty((yaw.size, 3, 3))
+    for i in range(yaw.size):
+        rotation_into(yaw[i], roll[i], R[i])
+    return R
+
+
+@njit(cache=True, nogil=True)
+def gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0):
+    """vertical_gaps (point_geometry.py; eqs 9, 35, 52) at the minima (x_w, y_w) (m,) of
+    configurations ``index`` (m,) (increasing; Gy, alpha, beta per configuration), and the
+    configurations with a point off the wheel or above no rail marked in ``unusable`` (the flags
+    of the configurations from ``first`` on)."""
+    m = index.size
+    R = np.empty((m, 3, 3))
+    shifts = np.empty(m)
+    for p in range(m):
+        if p == 0 or index[p] != index[p - 1]:
+            rotation_into(yaw[index[p]], roll[index[p]], R[p])
+        else:
+            R[p] = R[p - 1]
+        shifts[p] = gy[index[p]]
+    p_w, rail_xy, gap, r, dr, b, db = vertical_gaps(R, shifts, x, y, wheel, rail, r0)
+    for p in range(m):
+        if not np.isfinite(gap[p]):
+            unusable[index[p] - first] = True
+    return p_w, rail_xy, gap, r, dr, b, db
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_slope, rail, rail_slope,
+                   r0, window, wheel_domain, rail_domain):
+    """The contact points at minima (x_w, y_w) (m,) [m] of D (eq 34) of configurations ``index`` (m,) (increasing; Gy, alpha, beta and, with ``has_gz``,
+    Gz per configuration, of the wheel ``side``). The rail point is the one below the wheel point
+    along k_r (eq 35); the penetration is the normal indentation of eqs (50)-(53),
+    p = -(p_v + Gz) / sqrt(1 + b'^2), positive when overlapping. Without a vertical position Gz is
+    chosen per configuration so that its deepest minimum just touches (penetration 0 there,
+    negative at the others) and every minimum is returned; with one only the overlapping ones
+    are (eq 54). Configurations flagged in ``unusable`` (from ``first`` on), and those with a
+    point off the profiles (flagged here), have none. Returns the fields of ContactPoints
+    (config, wheel, rail, penetration, contact_angle, rolling_radius, normal, wheel_curvature,
+    rail_curvature), each configuration's points in the order of |y_r|; the tables' kernel arrays
+    and the curvature window as for :func:`point_geometry`."""
+    p_w, rail_xy, gap, r, dr, b, db = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
+    return assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel,
+                           wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel, wheel_slope,
+                    rail, rail_slope, r0, window, wheel_domain, rail_domain):
+    """The contact points of :func:`contact_points` from the wheel points p_w (m, 3), the rail
+    points' (x_r, y_r) (m, 2), the vertical gaps p_v = D with Gz = 0 (m,) and r, r', b, b' (m,)
+    there (:func:`vertical_gaps`) of configurations ``index`` (m,) (increasing); the other
+    arguments as there."""
+    m = index.size
+    chosen = np.empty(m, dtype=np.int64)
+    penetration = np.empty(m)
+    count = 0
+    p = 0
+    while p < m:
+        c, end = index[p], p
+        while end < m and index[end] == c:
+            end += 1
+        if not unusable[c - first]:
+            height = gz[c]
+            if not has_gz:                                                  # the deepest touches
+                height = np.inf
+                for q in range(p, end):
+                    height = min(height, gap[q])
+                height = -height
+            start = count
+            for q in range(p, end):
+                depth = -(gap[q] + height) / np.sqrt(1.0 + db[q] ** 2)       # eqs (50), (53)
+                if has_gz and not depth >= 0.0:                             # eq (54)
+                    continue
+                # in the order of |y_r| (stable)
+                slot = count
+                while slot > start and abs(rail_xy[chosen[slot - 1], 1]) > abs(rail_xy[q, 1]):
+                    chosen[slot], penetration[slot] = chosen[slot - 1], penetration[slot - 1]
+                    slot -= 1
+                chosen[slot], penetration[slot] = q, depth
+                count += 1
+        p = end
+    config = np.empty(count, dtype=np.int64)
+    wheel_point, rail_point = np.empty((count, 3)), np.empty((count, 3))
+    angle = np.empty(count)
+    given = np.empty((4, count))                                            # r, r', b, b'
+    for i in range(count):
+        q = chosen[i]
+        config[i] = index[q]
+        wheel_point[i, 0], wheel_point[i, 1], wheel_point[i, 2] = p_w[q, 0], p_w[q, 1], p_w[q, 2]
+        rail_point[i, 0], rail_point[i, 1], rail_point[i, 2] = rail_xy[q, 0], rail_xy[q, 1], b[q]
+        given[0, i], given[1, i], given[2, i], given[3, i] = r[q], dr[q], b[q], db[q]
+        angle[i] = np.arctan(side * db[q])
+    radius, _, _, _, normal, wheel_curvature, rail_curvature = point_geometry(
+        wheel_point[:, 1].copy(), rail_point[:, 1].copy(), True, given[0], given[1], given[2], given[3], wheel,
+        wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+    return (config, wheel_point, rail_point, penetration[:count].copy(), angle, radius, normal, wheel_curvature,
+            rail_curvature)
+
+

@@ -16,9 +16,9 @@ How a configuration is answered. In a cell whose 8 corner nodes have the same nu
 contact fastest, by the C1 cubic of Catmull & Rom on 4 nodes when the 4 nodes of that line have
 the same number of minima (else linearly), then linearly in alpha and beta -- and the
 penetration (eqs 50-54), rail point, normal and curvatures are computed from the interpolated
-wheel point exactly as for DIFF (:func:`~raildyn.contact.nn_polish.contact_points`, the compiled
-counterpart of :func:`~raildyn.contact.base.points_from_minima`; the whole lookup runs compiled,
-one configuration at a time: :func:`find_points`). The position
+wheel point exactly as for DIFF (:func:`~raildyn.contact.point_geometry.contact_points`, as
+:func:`~raildyn.contact.base.points_from_minima`; the whole lookup runs compiled, one
+configuration at a time: :func:`find_points`). The position
 is the only thing interpolated, so the penetration is an exact, affine function of Gz, and its
 error is of second order in the position's (D is stationary there, eq 36). The Gy interpolation
 of each line depends on that line's nodes only, so the interpolated points are continuous across
@@ -55,7 +55,7 @@ import sys
 import numpy as np
 from numba import njit
 
-from . import nn_polish
+from . import nn_polish, point_geometry
 from .base import Configuration, ContactBackend, ContactPoints, register, vertical_gaps, with_diff_seeds
 from .base import backend_for
 from .cache import cached_arrays
@@ -373,13 +373,13 @@ def table_minima(first, last, gy, yaw, roll, side, table):
 def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, wheel, wheel_slope, rail, rail_slope, r0, window,
                 wheel_domain, rail_domain):
     """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
-    ``has_gz``, Gz; nn_polish.inputs): :func:`table_minima`, then nn_polish.contact_points.
+    ``has_gz``, Gz; nn_polish.inputs): :func:`table_minima`, then point_geometry.contact_points.
     Returns the fields of ContactPoints, the configurations handed to DIFF inside the table (and
     the rare ones with an interpolated point off the profiles) and those outside it."""
     index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table)
     unusable = handed != 0
-    points = nn_polish.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
-                                      wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+    points = point_geometry.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
+                                           wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
     return points + (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first)
 
 

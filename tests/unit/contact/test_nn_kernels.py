@@ -1,14 +1,14 @@
 """The compiled kernels of the NN and TABLE backends against their definitions: the rational tanh
 against numpy's, the compiled network against the double-precision one (with a bound from the
-tanh error), the line classifier against its band rule, [R2] against eq (8), the contact-point
-assembly against base.points_from_minima and base.overlapping_minima on the same minima, the
+tanh error), the line classifier against its band rule, [R2] against eq (8), the kernels'
+contact points and seeds against base.points_from_minima and base.overlapping_minima, the
 Newton polish against DIFF's minima (an independent search, eq 47), and the threaded path of a
 large batch against one configuration at a time."""
 
 import numpy as np
 import pytest
 
-from raildyn.contact import WheelRailPair, backend_for, nn_polish
+from raildyn.contact import WheelRailPair, backend_for, nn_polish, point_geometry
 from raildyn.contact.base import make_configuration, overlapping_minima, points_from_minima, rotation_matrix
 from raildyn.contact.classify import LineClassifier
 from raildyn.contact.diff_search import rotation_entries
@@ -59,11 +59,15 @@ def test_line_classifier_follows_its_bands():
 
 
 def test_rotation_is_eq_8():
-    yaw, roll = np.array([0.0, 0.01, -0.003]), np.array([0.0, -0.002, 0.007])
+    """[R2] = Rz(alpha) Rx(beta) (eq 8), from the elementary rotations."""
+    yaw, roll = np.array([0.0, 0.01, -0.003, 0.15]), np.array([0.0, -0.002, 0.007, -0.1])
     R = np.empty((3, 3))
-    for a, b, reference in zip(yaw, roll, rotation_matrix(yaw, roll)):
-        nn_polish.rotation(a, b, R)
-        assert np.allclose(R, reference, rtol=0, atol=1e-16)
+    for a, b in zip(yaw, roll):
+        Rz = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
+        Rx = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(b), -np.sin(b)], [0.0, np.sin(b), np.cos(b)]])
+        point_geometry.rotation_into(a, b, R)
+        assert np.allclose(R, Rz @ Rx, rtol=0, atol=1e-16)
+    assert np.allclose(rotation_matrix(yaw, roll)[3], R, rtol=0, atol=0)
 
 
 def _kernel_tables(pair):
@@ -76,9 +80,9 @@ def _kernel_tables(pair):
 @pytest.mark.parametrize("pressed", [False, True])
 def test_contact_points_are_base_points_from_minima(side, pressed):
     """The same minima (DIFF's, plus one off the wheel profile) give base.points_from_minima's
-    points (the definition, numpy glue on the same compiled profile kernels) and
-    base.overlapping_minima's seeds; the configuration with the off-profile point has none and
-    is flagged."""
+    points and base.overlapping_minima's seeds (the backends' own path: rotations from the
+    configurations, the gaps, the flags); the configuration with the off-profile point has none
+    and is flagged."""
     gy, yaw, roll = table_9_sample(300, seed=5)
     sign = 1.0 if side == "left" else -1.0
     gy, roll = sign * gy, sign * roll
@@ -93,7 +97,7 @@ def test_contact_points_are_base_points_from_minima(side, pressed):
     reference = points_from_minima(PAIR, config, index[keep], x[keep], y[keep])
     unusable = np.zeros(gy.size, dtype=bool)
     inputs = nn_polish.inputs(config)
-    got = nn_polish.contact_points(0, index, x, y, *inputs, unusable, *_kernel_tables(PAIR))
+    got = point_geometry.contact_points(0, index, x, y, *inputs, unusable, *_kernel_tables(PAIR))
     assert unusable[7] and unusable.sum() == 1
     for name, value in zip(FIELDS, got):
         expected = getattr(reference, name)
@@ -117,7 +121,7 @@ def test_polish_reaches_diff_minima():
     wheel, rail = PAIR.wheel_table.kernel_arrays(), PAIR.rail_table.kernel_arrays("slope")
     error = []
     for c, (x, y, _) in zip(points.config, points.wheel):
-        nn_polish.rotation(yaw[c], roll[c], R)
+        point_geometry.rotation_into(yaw[c], roll[c], R)
         rotation_entries(R, rot)
         px, py = nn_polish.polish(rot, gy[c], x + 0.02 * MM, y - 0.02 * MM, 5, offsets, 6 * MM, wheel, rail,
                                   PAIR.nominal_radius)
