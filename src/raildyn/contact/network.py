@@ -67,20 +67,20 @@ def pack(layout: Layout, w: np.ndarray) -> np.ndarray:
     return np.concatenate([[layout.inputs, layout.hidden, layout.outputs], W1.T.ravel(), b1, W2.ravel(), b2])
 
 
-#: the rational approximation of tanh (:func:`fast_tanh`): x p(x^2) / q(x^2) of degrees 13/6, the
-#: minimax coefficients of Eigen's generic_fast_tanh_float (also XLA's and onnxruntime MLAS's),
-#: with the argument clamped to +-9 (XLA, MLAS). Evaluated in float64 its error is below 2.6e-8
-#: everywhere (tests/unit/contact/test_nn_kernels.py), the accuracy of float32 (half an ulp at 1:
-#: 3e-8), where libm's tanh would be about 20 times slower and does not vectorize.
-_TANH_P = (4.89352455891786e-03, 6.37261928875436e-04, 1.48572235717979e-05, 5.12229709037114e-08,
-           -8.60467152213735e-11, 2.00018790482477e-13, -2.76076847742355e-16)
-_TANH_Q = (4.89352518554385e-03, 2.26843463243900e-03, 1.18534705686654e-04, 1.19825839466702e-06)
-_TANH_CLAMP = 9.0
+#: the rational approximation of tanh (:func:`fast_tanh`): x P(x^2) / Q(x^2) of degrees 13/6 with
+#: the argument clamped to +-10 (1 - tanh(10) = 4e-9), fitted by tools/fit_tanh.py (least largest
+#: error on [0, 10]). Its error is below 2.2e-8 everywhere (tests/unit/contact/test_nn_kernels.py),
+#: the accuracy of float32 (half an ulp at 1: 3e-8), where libm's tanh would be about 20 times
+#: slower and does not vectorize.
+_TANH_P = (0.9999999095295136, 0.13033046682287952, 0.003047549941737294, 1.0579818559199369e-05,
+           -1.799667837477618e-08, 4.265435740995053e-11, -6.054536807245433e-14)
+_TANH_Q = (1.0, 0.46366344319139746, 0.024269109944392492, 0.0002464895173331199)
+_TANH_CLAMP = 10.0
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def fast_tanh(x):
-    """tanh(x) to within 2.6e-8 by the rational approximation above (branch-free: vectorizes)."""
+    """tanh(x) to within 2.2e-8 by the rational approximation above (branch-free: vectorizes)."""
     c = min(max(x, -_TANH_CLAMP), _TANH_CLAMP)
     c2 = c * c
     p = _TANH_P[6]

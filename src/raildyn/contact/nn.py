@@ -20,7 +20,7 @@ symmetries of :mod:`~raildyn.contact.training_data`):
 All four steps, the symmetry mapping and the range check run compiled (numba), one
 configuration at a time, in one call (:func:`~raildyn.contact.nn_polish.find_points`; large
 batches in blocks on threads); the networks' tanh is a rational approximation accurate to
-2.6e-8 (:func:`~raildyn.contact.network.fast_tanh`).
+2.2e-8 (:func:`~raildyn.contact.network.fast_tanh`).
 
 Why the polish: a network point a distance delta off the true minimum has D higher by about
 delta^T H delta / 2, so its computed penetration is too small by that much, and the Table 10

@@ -25,7 +25,7 @@ FIELDS = ("config", "wheel", "rail", "penetration", "contact_angle", "rolling_ra
 def test_fast_tanh_is_accurate_to_float32():
     x = np.concatenate([np.linspace(-20.0, 20.0, 400_001), [0.0, 1e-300, -1e-10]])
     approximation = np.array([fast_tanh(v) for v in x])
-    assert np.max(np.abs(approximation - np.tanh(x))) < 2.6e-8       # half a float32 ulp at 1: 3e-8
+    assert np.max(np.abs(approximation - np.tanh(x))) < 2.2e-8       # half a float32 ulp at 1: 3e-8
     assert np.array_equal(np.array([fast_tanh(-v) for v in x]), -approximation)     # odd
     assert fast_tanh(0.0) == 0.0 and fast_tanh(-1e-10) == pytest.approx(-1e-10, rel=1e-7)
 
@@ -39,7 +39,7 @@ def test_compiled_network_is_the_double_precision_network_with_float32_weights()
     u = rng.uniform(-1.0, 1.0, (2000, 3))
     rounded = w.astype(np.float32).astype(float)
     exact = evaluate(layout, rounded, u)
-    bound = np.abs(layout.unpack(rounded)[2]).sum(axis=1) * 2.6e-8 + 1e-13
+    bound = np.abs(layout.unpack(rounded)[2]).sum(axis=1) * 2.2e-8 + 1e-13
     assert np.all(np.abs(evaluate_packed(pack(layout, w), u) - exact) <= bound)
 
 
