@@ -317,7 +317,7 @@ def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, r
     return ContactPoints(config.size, *assemble_points(
         0, index.astype(np.int64), wheel, rail_xy, p_v, r, dr, b, db, config.lateral_displacement if gz is None else gz,
         gz is not None, config.side, np.zeros(config.size, dtype=np.bool_), pair.wheel_table.kernel_arrays(),
-        pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope"),
+        pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("mean"),
         pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 
 
@@ -355,8 +355,8 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     r, dr, b, db, normal, wheel_curvature, rail_curvature = point_geometry(
         np.ascontiguousarray(wheel[:, 1]), np.ascontiguousarray(rail_xy[:, 1]), profiles is not None,
         *((empty,) * 4 if profiles is None else (np.ascontiguousarray(value, dtype=float) for value in profiles)),
-        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
-        pair.rail_table.kernel_arrays("slope"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
+        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
+        pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
         pair.rail_domain)
     rail = columns(rail_xy[:, 0], rail_xy[:, 1], b)
     points = ContactPoints(

@@ -208,9 +208,10 @@ class NeuralNetwork(ContactBackend):
         # at worst): a call into the exact function costs more than a whole polish
         self.kernel_arguments = (self.model.kernel_array(), self.classifier.kernel_array(), _RANGE_TOLERANCE,
                                  int(steps), np.array([0.0, -_RESTART_OFFSET, _RESTART_OFFSET]), _MAX_NEWTON_STEP,
-                                 pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"),
+                                 pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"),
                                  pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope"),
-                                 pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
+                                 pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW,
+                                 pair.wheel_domain, pair.rail_domain)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
         *fields, fallback = nn_polish.blocks(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,

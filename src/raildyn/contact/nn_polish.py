@@ -171,23 +171,25 @@ def overlapping(first, index, x, y, gy, yaw, roll, gz, unusable, wheel, rail, r0
 
 @njit(cache=True, nogil=True)
 def find_points(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, tolerance, steps, offsets, max_step,
-                wheel, wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain):
+                wheel, wheel_mean, rail, rail_slope, rail_mean, r0, window, wheel_domain, rail_domain):
     """The NN backend's contact points of configurations first..last-1 (Gy, alpha, beta and, with
-    ``has_gz``, Gz): :func:`network_minima`, then :func:`contact_points`. Returns the fields of
+    ``has_gz``, Gz): :func:`network_minima` (the polish reads the rail's ``rail_slope``), then
+    point_geometry.contact_points (its window means read the ``_mean`` tables). Returns the fields of
     ContactPoints and the configurations the networks do not answer (those with a point off the
     profiles among them), for DIFF."""
     index, x, y, unusable = network_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps,
                                            offsets, max_step, wheel, rail_slope, r0)
-    points = contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_slope, rail,
-                            rail_slope, r0, window, wheel_domain, rail_domain)
+    points = contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_mean, rail,
+                            rail_mean, r0, window, wheel_domain, rail_domain)
     return points + (np.nonzero(unusable)[0] + first,)
 
 
 @njit(cache=True, nogil=True)
 def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, tolerance, steps, offsets, max_step,
-               wheel, wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain):
+               wheel, wheel_mean, rail, rail_slope, rail_mean, r0, window, wheel_domain, rail_domain):
     """The NN backend's region seeds (:func:`overlapping`) of configurations with a vertical
-    position, arguments as :func:`find_points` (the last four unused): the configurations and
+    position, arguments as :func:`find_points` (the tables of the window means, the window and the
+    domains unused): the configurations and
     y_w [m] of the overlapping minima, and the configurations the networks do not answer."""
     index, x, y, unusable = network_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps,
                                            offsets, max_step, wheel, rail_slope, r0)

@@ -80,8 +80,8 @@ def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
     return ContactPoints(config.size, *contacts(
         config.rotation(), config.lateral_displacement, config.vertical_position, config.side,
         np.ascontiguousarray(index, dtype=np.int64), np.ascontiguousarray(y_w, dtype=float), lo, hi,
-        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
-        pair.rail_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays("value"), pair.nominal_radius,
+        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
+        pair.rail_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays("value"), pair.nominal_radius,
         CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 
 

@@ -42,8 +42,8 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
     ``given`` ones, or from the tables ``wheel`` and ``rail`` with r = r0 + f), the rail normal
     (k, 3) of eq (17), the wheel's curvatures (k, 2) (circumferential 1/(r sqrt(1 + r'^2)),
     meridian -r''/(1 + r'^2)^1.5) and the rail's (k, 2) (0, -b''/(1 + b'^2)^1.5) with the window
-    means of r'' and b'' (``wheel_slope``, ``rail_slope``: the tables' arrays for their slopes),
-    convex towards the other body positive [1/m]."""
+    means of r'' and b'' (``wheel_slope``, ``rail_slope``: the tables' arrays for those, their
+    kernel_arrays("mean")), convex towards the other body positive [1/m]."""
     k = wheel_y.size
     r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k)
     normal, wheel_curvature, rail_curvature = np.zeros((k, 3)), np.empty((k, 2)), np.zeros((k, 2))

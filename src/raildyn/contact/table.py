@@ -147,8 +147,8 @@ class Table(ContactBackend):
         self._prepare(data["count"], data["minima"], data["cell_ok"])
         #: the kernels' arguments after the configurations' (:func:`find_points`)
         self.kernel_arguments = (self._packed, pair.wheel_table.kernel_arrays(),
-                                 pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
-                                 pair.rail_table.kernel_arrays("slope"), pair.nominal_radius, CURVATURE_WINDOW,
+                                 pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
+                                 pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW,
                                  pair.wheel_domain, pair.rail_domain)
         self.interpolated_configurations = 0
         self.exact_configurations = 0

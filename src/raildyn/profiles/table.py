@@ -33,11 +33,16 @@ from numba import njit, objmode
 #: [m] how far inside a section the values of its end nodes are evaluated (then Taylor-carried to
 #: the join), so that they are that section's one-sided values even where the caller's change of
 #: coordinates is ill-defined next to the join
-_ONE_SIDED = 1e-8
+_ONE_SIDED = 1e-7
 #: how many times smaller the cells of a steep turn are
 _REFINE = 8
 #: [m] the accuracy of :meth:`HermiteTable.value`
 _VALUE_TOLERANCE = 1e-9
+#: f'' relative to 1 + |f''| (the "all" kind): f'' enters only DIFF's Newton steps and the
+#: Hessian test of eq (38), where 0.1 % moves neither a root nor a sign (the contacts' curvatures
+#: are window means of f'). 1e-4 handed 132 of UIC60's cells at 1/40 and 181 at 1/20 to the exact
+#: function (a call into Python of about 0.25 ms), with f'' off by 8e-4 at most
+_CURVATURE_TOLERANCE = 1e-3
 
 #: the tables by key, for the compiled evaluation's exact fallback (:func:`table_point`)
 _TABLES: "weakref.WeakValueDictionary[int, HermiteTable]" = weakref.WeakValueDictionary()
@@ -56,6 +61,7 @@ class HermiteTable:
         self._key = next(_KEYS)
         _TABLES[self._key] = self
         self.lo, self.hi = joins[0], joins[-1]
+        self._ends = np.ravel(np.array(exact(np.array([self.lo, self.hi]))).T)   # (f, f', f'') at lo, at hi
         self._build(joins, np.full(joins.size - 1, step), np.ones(joins.size, dtype=bool))
         # runs of cells whose f' misses (steep turns) become sections of cells _REFINE times smaller
         edges, steps, true_join = [joins[0]], [], [True]
@@ -108,6 +114,7 @@ class HermiteTable:
         self._exact_cells = ~np.isfinite(self._coefficients.sum(axis=(1, 2)))
         self._exact_slope_cells = self._exact_cells.copy()
         self._exact_value_cells = self._exact_cells.copy()
+        self._exact_mean_cells = self._exact_cells.copy()
         self._pack()
         for fraction in (0.25, 0.5, 0.75):
             inner = a + fraction * h
@@ -115,16 +122,18 @@ class HermiteTable:
             slope_missed = np.abs(df - truth[1]) > 1e-9 * (1 + np.abs(truth[1]))
             self._exact_slope_cells |= slope_missed
             self._exact_value_cells |= ~(np.abs(f - truth[0]) <= _VALUE_TOLERANCE)
+            self._exact_mean_cells |= ~(np.abs(df - truth[1]) <= _MEAN_TOLERANCE * (1 + np.abs(truth[1])))
             self._exact_cells |= (np.abs(f - truth[0]) > 1e-12) | slope_missed | (
-                np.abs(ddf - truth[2]) > 1e-4 * (1 + np.abs(truth[2])))
+                np.abs(ddf - truth[2]) > _CURVATURE_TOLERANCE * (1 + np.abs(truth[2])))
             self._pack()
 
     def _pack(self) -> None:
         """The table's packed array for compiled code (the layout at _pack)."""
         self._packed = _pack(self.lo, self.hi, self._inner_joins, self._section_start, self._section_step,
                              self._section_last, self._section_offset,
-                             [self._exact_value_cells, self._exact_slope_cells, self._exact_cells],
-                             self._coefficients, self._key)
+                             [self._exact_value_cells, self._exact_slope_cells, self._exact_cells,
+                              self._exact_mean_cells],
+                             self._coefficients, self._key, self._ends)
 
     def _evaluate(self, x, kind: int, even: bool) -> list:
         """The compiled evaluation of ``kind`` (_VALUE or _ALL) at x (any shape), with the exact
@@ -154,25 +163,33 @@ class HermiteTable:
     def kernel_arrays(self, needs: str = "all") -> tuple:
         """What compiled callers read the table from (:func:`table_point`'s ``table``). ``needs``:
         "all" of (f, f', f''), or only the "slope" or the "value" (exact fallback only in the
-        cells where that one would miss, as in :meth:`value`)."""
-        return self._packed, {"all": _ALL, "slope": _SLOPE, "value": _VALUE}[needs]
+        cells where that one would miss, as in :meth:`value`), or the "mean": f' to within 1e-6
+        (1 + |f'|), for the means of f'' over a window (the contacts' Hertz curvatures)."""
+        return self._packed, {"all": _ALL, "slope": _SLOPE, "value": _VALUE, "mean": _MEAN}[needs]
 
 
-#: the quantities a caller needs (the packed flag rows): f alone, f' alone, or (f, f', f'')
-_VALUE, _SLOPE, _ALL = 0, 1, 2
+#: the quantities a caller needs (the packed flag rows): f alone, f' alone, (f, f', f''), or f'
+#: to within _MEAN_TOLERANCE
+_VALUE, _SLOPE, _ALL, _MEAN = 0, 1, 2, 3
+#: f' relative to 1 + |f'| for the window means of f'': on a 2 mm window 1e-6 moves a lateral
+#: curvature by at most 1e-3 1/m (UIC60's smallest arc, R300, has 3.3 1/m); the exact function, a
+#: call into Python of about 0.25 ms, is then needed only where a polynomial is unusable
+_MEAN_TOLERANCE = 1e-6
 
 
 # The packed layout of a table for compiled code (one float64 array: one argument, no tuple of
-# arrays to unpack at every call): a header [lo, hi, J inner joins, N cells, key], the joins (J),
-# per section (J + 1) its start, cell width, last local cell and first cell, the three flag rows
-# (N each, 1.0 = exact; the _VALUE, _SLOPE and _ALL kinds), then 18 coefficients per cell
+# arrays to unpack at every call): a header [lo, hi, J inner joins, N cells, key, exact (f, f',
+# f'') at lo, exact (f, f', f'') at hi], the joins (J),
+# per section (J + 1) its start, cell width, last local cell and first cell, the four flag rows
+# (N each, 1.0 = exact; the _VALUE, _SLOPE, _ALL and _MEAN kinds), then 18 coefficients per cell
 # (f: 6, f': 5 and a 0, f'': 4 and two 0; powers of s rising).
-_HEADER = 5
+_HEADER = 11
 
 
-def _pack(lo, hi, joins, start, step, last, offset, flags, coefficients, key) -> np.ndarray:
-    """The packed array of a table (layout above); ``flags`` (3, N) by kind."""
-    header = np.array([lo, hi, joins.size, coefficients.shape[0], key], dtype=float)
+def _pack(lo, hi, joins, start, step, last, offset, flags, coefficients, key, ends) -> np.ndarray:
+    """The packed array of a table (layout above); ``flags`` (4, N) by kind; ``ends`` the exact
+    (f, f', f'') at lo and at hi (6,)."""
+    header = np.array([lo, hi, joins.size, coefficients.shape[0], key, *ends], dtype=float)
     return np.concatenate([header, joins, start, step, last, offset, np.ravel(flags).astype(float), np.ravel(coefficients)])
 
 
@@ -192,7 +209,7 @@ def _polynomial(x, table):
     cell = int(packed[sections + 3 * (joins + 1) + section]) + local
     s = t - local
     flags = sections + 4 * (joins + 1)
-    c = flags + 3 * cells + 18 * cell
+    c = flags + 4 * cells + 18 * cell
     f = packed[c] + s * (packed[c + 1] + s * (packed[c + 2] + s * (packed[c + 3] + s * (packed[c + 4] + s * packed[c + 5]))))
     df = packed[c + 6] + s * (packed[c + 7] + s * (packed[c + 8] + s * (packed[c + 9] + s * packed[c + 10])))
     ddf = packed[c + 12] + s * (packed[c + 13] + s * (packed[c + 14] + s * packed[c + 15]))
@@ -214,8 +231,14 @@ def table_point_exact(x, table):
     for it (a call into Python: for the rare repeats of :func:`table_point`'s flagged work)."""
     f, df, ddf, flagged = _polynomial(x, table)
     if flagged:
-        with objmode(f="float64", df="float64", ddf="float64"):
-            f, df, ddf = _exact_point(int(table[0][4]), x)
+        packed = table[0]
+        if x == packed[0]:                        # the table's ends (where windows are cut): kept
+            f, df, ddf = packed[5], packed[6], packed[7]
+        elif x == packed[1]:
+            f, df, ddf = packed[8], packed[9], packed[10]
+        else:
+            with objmode(f="float64", df="float64", ddf="float64"):
+                f, df, ddf = _exact_point(int(packed[4]), x)
     return f, df, ddf, False
 
 

@@ -71,8 +71,8 @@ def test_rotation_is_eq_8():
 
 
 def _kernel_tables(pair):
-    return (pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("slope"), pair.rail_table.kernel_arrays(),
-            pair.rail_table.kernel_arrays("slope"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
+    return (pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
+            pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
             pair.rail_domain)
 
 
