@@ -23,6 +23,7 @@ the body is convex towards the other.
 from __future__ import annotations
 
 import difflib
+import math
 import weakref
 from dataclasses import dataclass, field
 
@@ -34,6 +35,8 @@ from .point_geometry import assemble_points, point_geometry, rotations
 from .point_geometry import vertical_gaps as compiled_vertical_gaps
 
 SIDES = {"left": 1.0, "right": -1.0}
+#: the types of a single configuration's inputs that make_configuration takes without broadcasting
+_SCALARS = (float, int, np.float64)
 #: [rad] largest |yaw| and |roll| a search accepts: ten times the paper's Table 1 range (pi/180),
 #: far beyond derailment. Beyond 90 deg the left wheel would stand over the right rail.
 MAX_ANGLE = 0.2
@@ -206,6 +209,9 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
         raise OptionError(f"{side!r} is not recognized in option 'side'. Possible values are {list(SIDES)}")
     arrays = [lateral_displacement, yaw, roll] + ([] if vertical_position is None else [vertical_position])
     names = ["lateral_displacement", "yaw", "roll", "vertical_position"]
+    if all(type(a) in _SCALARS for a in arrays) and all(map(math.isfinite, arrays)) and max(abs(yaw), abs(roll)) <= MAX_ANGLE:
+        block = np.array(arrays, dtype=float).reshape(len(arrays), 1)   # one configuration, valid: the checks below
+        return Configuration(block[0], block[1], block[2], block[3] if vertical_position is not None else None, SIDES[side])
     try:
         arrays = [np.asarray(a, dtype=float) for a in arrays]
         shape = np.broadcast_shapes(*(a.shape for a in arrays))

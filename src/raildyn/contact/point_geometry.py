@@ -26,7 +26,7 @@ def profile_at(table, y):
     return f, np.sign(y) * df, ddf
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _window_mean(slope_table, y, window, lo, hi):
     """The mean of f'' over [|y| - w, |y| + w] cut to [lo, hi] (the left side's domain) of a
     left-side table (f'' is even): (f'(b) - f'(a)) / (b - a)."""
@@ -88,7 +88,7 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
     return p_w, rail_xy, gap, r, dr, b, db
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def rotation_into(yaw, roll, R):
     """[R2] of eq (8), R2 = Rz(alpha) Rx(beta), of one configuration (alpha, beta [rad]) into R
     (3, 3)."""
