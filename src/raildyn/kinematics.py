@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from .track.alignment import _on_piece
-from .track.frames import frame_into
+from .rotation import rz_rx_into
 
 
 @njit(cache=True, nogil=True)
@@ -59,7 +59,7 @@ def body_kinematics(t, q, v, spin, start, speed, x_nominal, height, wheelsets, r
         index = np.searchsorted(joins, s[i], side="right")
         x, y, heading, kappa[i], cant, cant_rate = _on_piece(pieces[index], s[i] - pieces[index, 0], nodes, weights)
         F = frame[i]
-        frame_into(heading, cant, F)
+        rz_rx_into(heading, cant, F)                                   # eq (5)
         ds = speed + v[i, 0]
         omega_frame[i, 0], omega_frame[i, 1] = ds * cant_rate * F[0, 0], ds * cant_rate * F[1, 0]
         omega_frame[i, 2] = ds * (kappa[i] + cant_rate * F[2, 0])

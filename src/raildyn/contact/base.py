@@ -30,8 +30,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ContactError, OptionError
+from ..rotation import rz_rx
 from .pair import CURVATURE_WINDOW, WheelRailPair
-from .point_geometry import assemble_points, point_geometry, rotations
+from .point_geometry import assemble_points, point_geometry
 from .point_geometry import vertical_gaps as compiled_vertical_gaps
 
 SIDES = {"left": 1.0, "right": -1.0}
@@ -65,9 +66,8 @@ class Configuration:
 
 
 def rotation_matrix(yaw, roll) -> np.ndarray:
-    """[R2] of eq (8): R2 = Rz(alpha) Rx(beta), shape (..., 3, 3) (compiled: point_geometry.rotations)."""
-    yaw, roll = np.broadcast_arrays(np.asarray(yaw, dtype=float), np.asarray(roll, dtype=float))
-    return rotations(np.ascontiguousarray(yaw).ravel(), np.ascontiguousarray(roll).ravel()).reshape(yaw.shape + (3, 3))
+    """[R2] of eq (8): R2 = Rz(alpha) Rx(beta), shape (..., 3, 3) (raildyn/rotation.py)."""
+    return rz_rx(yaw, roll)
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ from .classify import count_at
 from .diff import in_blocks
 from .diff_search import difference_derivatives, rotation_entries
 from .network import evaluate_point
-from .point_geometry import contact_points, gaps, profile_at, rotation_into
+from ..rotation import rz_rx_into
+from .point_geometry import contact_points, gaps, profile_at
 
 #: [m] a Newton step this short ends the polish of a start: Newton's method has converged (the
 #: remaining steps, quadratically convergent, would move the point by about this much), or it
@@ -130,7 +131,7 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
             net_y[j] = side * (low_y + 0.5 * (out[2 * j + 1] + 1.0) * (high_y - low_y))
             best_x[j], best_y[j] = net_x[j], net_y[j]
         if steps > 0:                                                      # step 3
-            rotation_into(yaw[c], roll[c], R)
+            rz_rx_into(yaw[c], roll[c], R)                                  # eq (8)
             rotation_entries(R, rot)
             for j in range(k):
                 best_x[j], best_y[j] = polish(rot, gy[c], net_x[j], net_y[j], steps, offsets, max_step, wheel,

@@ -1,5 +1,5 @@
 """The profile quantities a contact point carries, compiled (numba): base.vertical_gaps',
-base.make_points' and base.points_from_minima's arithmetic, and [R2] of eq (8).
+base.make_points' and base.points_from_minima's arithmetic.
 
 At a wheel point y_w and the rail point y_r below it (eq 35): the radius r and slope r', the rail
 height b and slope b' (the profile tables, with their exact fallback), the rail normal of eq (17),
@@ -14,6 +14,7 @@ import numpy as np
 from numba import njit
 
 from ..profiles.table import table_point, table_point_exact
+from ..rotation import rz_rx_into
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -88,25 +89,6 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
     return p_w, rail_xy, gap, r, dr, b, db
 
 
-@njit(cache=True, nogil=True, inline="always")
-def rotation_into(yaw, roll, R):
-    """[R2] of eq (8), R2 = Rz(alpha) Rx(beta), of one configuration (alpha, beta [rad]) into R
-    (3, 3)."""
-    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(roll), np.sin(roll)
-    R[0, 0], R[0, 1], R[0, 2] = ca, -sa * cb, sa * sb
-    R[1, 0], R[1, 1], R[1, 2] = sa, ca * cb, -ca * sb
-    R[2, 0], R[2, 1], R[2, 2] = 0.0, sb, cb
-
-
-@njit(cache=True, nogil=True)
-def rotations(yaw, roll):
-    """:func:`rotation_into` of configurations (n,): (n, 3, 3)."""
-    R = np.empty((yaw.size, 3, 3))
-    for i in range(yaw.size):
-        rotation_into(yaw[i], roll[i], R[i])
-    return R
-
-
 @njit(cache=True, nogil=True)
 def gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0):
     """vertical_gaps (point_geometry.py; eqs 9, 35, 52) at the minima (x_w, y_w) (m,) of
@@ -118,7 +100,7 @@ def gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0):
     shifts = np.empty(m)
     for p in range(m):
         if p == 0 or index[p] != index[p - 1]:
-            rotation_into(yaw[index[p]], roll[index[p]], R[p])
+            rz_rx_into(yaw[index[p]], roll[index[p]], R[p])     # eq (8)
         else:
             R[p] = R[p - 1]
         shifts[p] = gy[index[p]]

@@ -25,10 +25,10 @@ from __future__ import annotations
 from typing import NoReturn
 
 import numpy as np
-from numba import njit
 from scipy.spatial import cKDTree
 
 from ..errors import SolverError
+from ..rotation import rz_rx
 from .alignment import Alignment
 
 
@@ -57,27 +57,8 @@ def cant_rotation(cant_angle) -> np.ndarray:
 
 def auxiliary_frame(heading, cant_angle) -> np.ndarray:
     """[i_r j_r k_r] (..., 3, 3) in the fixed frame: heading psi [rad], cant angle beta_c [rad], eq (5):
-    secondary_frame(psi) @ cant_rotation(beta_c), multiplied out (compiled: :func:`frame_into`)."""
-    heading, cant_angle = np.broadcast_arrays(np.asarray(heading, dtype=float), np.asarray(cant_angle, dtype=float))
-    return _frames(np.ascontiguousarray(heading).ravel(), np.ascontiguousarray(cant_angle).ravel()).reshape(heading.shape + (3, 3))
-
-
-@njit(cache=True, nogil=True)
-def _frames(heading, cant_angle):
-    frames = np.empty((heading.size, 3, 3))
-    for i in range(heading.size):
-        frame_into(heading[i], cant_angle[i], frames[i])
-    return frames
-
-
-@njit(cache=True, nogil=True)
-def frame_into(heading, cant_angle, frame):
-    """The auxiliary frame of :func:`auxiliary_frame` at one heading and cant angle [rad] into
-    ``frame`` (3, 3)."""
-    cp, sp, cb, sb = np.cos(heading), np.sin(heading), np.cos(cant_angle), np.sin(cant_angle)
-    frame[0, 0], frame[0, 1], frame[0, 2] = cp, -sp * cb, sp * sb
-    frame[1, 0], frame[1, 1], frame[1, 2] = sp, cp * cb, -cp * sb
-    frame[2, 0], frame[2, 1], frame[2, 2] = 0.0, sb, cb
+    secondary_frame(psi) @ cant_rotation(beta_c) = Rz(psi) Rx(beta_c) (compiled: raildyn/rotation.py)."""
+    return rz_rx(heading, cant_angle)
 
 
 class Projector:

@@ -15,6 +15,7 @@ from raildyn.contact.diff_search import rotation_entries
 from raildyn.contact.metrics import table_9_sample, touching_height
 from raildyn.contact.network import Layout, evaluate, evaluate_packed, fast_tanh, pack
 from raildyn.contact.pair import CURVATURE_WINDOW
+from raildyn.rotation import rz_rx_into
 
 MM = 1e-3
 PAIR = WheelRailPair(laying_angle=1 / 40)
@@ -65,7 +66,7 @@ def test_rotation_is_eq_8():
     for a, b in zip(yaw, roll):
         Rz = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
         Rx = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(b), -np.sin(b)], [0.0, np.sin(b), np.cos(b)]])
-        point_geometry.rotation_into(a, b, R)
+        rz_rx_into(a, b, R)
         assert np.allclose(R, Rz @ Rx, rtol=0, atol=1e-16)
     assert np.allclose(rotation_matrix(yaw, roll)[3], R, rtol=0, atol=0)
 
@@ -121,7 +122,7 @@ def test_polish_reaches_diff_minima():
     wheel, rail = PAIR.wheel_table.kernel_arrays(), PAIR.rail_table.kernel_arrays("slope")
     error = []
     for c, (x, y, _) in zip(points.config, points.wheel):
-        point_geometry.rotation_into(yaw[c], roll[c], R)
+        rz_rx_into(yaw[c], roll[c], R)
         rotation_entries(R, rot)
         px, py = nn_polish.polish(rot, gy[c], x + 0.02 * MM, y - 0.02 * MM, 5, offsets, 6 * MM, wheel, rail,
                                   PAIR.nominal_radius)

@@ -1,0 +1,41 @@
+"""The rotation both of the paper's frames are built from, compiled (numba): R = Rz(a) Rx(b).
+
+- The auxiliary frame of the track, eq (5): [i_r j_r k_r] = Rz(psi) Rx(beta_c), heading psi and
+  cant angle beta_c (track/frames.py);
+- a wheelset's [R2] relative to it, eq (8): R2 = Rz(alpha) Rx(beta), yaw alpha and roll beta
+  (contact/base.py).
+
+Multiplied out:
+
+    [[cos a, -sin a cos b,  sin a sin b],
+     [sin a,  cos a cos b, -cos a sin b],
+     [0,      sin b,        cos b      ]]
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, nogil=True, inline="always")
+def rz_rx_into(a, b, R):
+    """Rz(a) Rx(b) (angles [rad]) into R (3, 3)."""
+    ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
+    R[0, 0], R[0, 1], R[0, 2] = ca, -sa * cb, sa * sb
+    R[1, 0], R[1, 1], R[1, 2] = sa, ca * cb, -ca * sb
+    R[2, 0], R[2, 1], R[2, 2] = 0.0, sb, cb
+
+
+@njit(cache=True, nogil=True)
+def _rz_rx_flat(a, b):
+    R = np.empty((a.size, 3, 3))
+    for i in range(a.size):
+        rz_rx_into(a[i], b[i], R[i])
+    return R
+
+
+def rz_rx(a, b) -> np.ndarray:
+    """Rz(a) Rx(b) for angles a, b [rad] (broadcast together), shape (..., 3, 3)."""
+    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    return _rz_rx_flat(np.ascontiguousarray(a).ravel(), np.ascontiguousarray(b).ravel()).reshape(a.shape + (3, 3))
