@@ -286,16 +286,6 @@ def points_from_minima(pair: WheelRailPair, config: Configuration, index, x_w, y
     return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, (r, dr, b, db))
 
 
-def overlapping_minima(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None):
-    """The configurations and y_w [m] of the minima (x_w, y_w) of D that :func:`points_from_minima`
-    would return for configurations with a vertical position (eq 54: p_v + Gz <= 0), without
-    assembling their contact points: the seeds of the contact patches."""
-    index = np.asarray(index, dtype=int)
-    p_v = _vertical_gaps(pair, config, index, x_w, y_w, rotation)[2]
-    keep = p_v + config.vertical_position[index] <= 0.0
-    return index[keep], np.asarray(y_w, dtype=float)[keep]
-
-
 def with_diff_seeds(pair: WheelRailPair, config: Configuration, index, y_w, *subsets):
     """Region seeds (configuration indices, y_w [m]) joined by DIFF's seeds of the configurations
     ``subsets`` (index arrays: those a method hands to DIFF), ordered by configuration and y_w."""

@@ -1,8 +1,8 @@
 """The NN backend's online pipeline, compiled (numba), one configuration at a time: the symmetry
 mapping, the range check, the classifier, the k-network, the Newton polish of its points and the
 twin check (:func:`network_minima`; nn.NeuralNetwork has the rules); then, shared with the TABLE
-backend, the seeds of the contact patches at the minima of D (:func:`overlapping`, the compiled
-counterpart of base.overlapping_minima); the contact points come from point_geometry.contact_points.
+backend, the seeds of the contact patches at the minima of D (:func:`overlapping`); the contact
+points come from point_geometry.contact_points.
 """
 
 from __future__ import annotations
@@ -160,7 +160,7 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
 
 @njit(cache=True, nogil=True)
 def overlapping(first, index, x, y, gy, yaw, roll, gz, unusable, wheel, rail, r0):
-    """base.overlapping_minima, compiled: the configurations and y_w [m] of the minima (x_w, y_w)
+    """The seeds of the contact patches: the configurations and y_w [m] of the minima (x_w, y_w)
     of D that :func:`contact_points` would return with a vertical position (eq 54: p_v + Gz <= 0),
     without the contact points; ``first`` and ``unusable`` as there."""
     _, _, gap, _, _, _, _ = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)

@@ -56,8 +56,7 @@ import numpy as np
 from numba import njit
 
 from . import nn_polish, point_geometry
-from .base import Configuration, ContactBackend, ContactPoints, register, vertical_gaps, with_diff_seeds
-from .base import backend_for
+from .base import Configuration, ContactBackend, ContactPoints, backend_for, register, vertical_gaps, with_diff_seeds
 from .cache import cached_arrays
 from .diff import chunks
 from .grid import check_lengths

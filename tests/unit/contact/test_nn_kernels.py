@@ -1,7 +1,7 @@
 """The compiled kernels of the NN and TABLE backends against their definitions: the rational tanh
 against numpy's, the compiled network against the double-precision one (with a bound from the
 tanh error), the line classifier against its band rule, [R2] against eq (8), the kernels'
-contact points and seeds against base.points_from_minima and base.overlapping_minima, the
+contact points and seeds against base.points_from_minima, the
 Newton polish against DIFF's minima (an independent search, eq 47), and the threaded path of a
 large batch against one configuration at a time."""
 
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from raildyn.contact import WheelRailPair, backend_for, nn_polish, point_geometry
-from raildyn.contact.base import make_configuration, overlapping_minima, points_from_minima, rotation_matrix
+from raildyn.contact.base import make_configuration, points_from_minima, rotation_matrix
 from raildyn.contact.classify import LineClassifier
 from raildyn.contact.diff_search import rotation_entries
 from raildyn.contact.metrics import table_9_sample, touching_height
@@ -81,9 +81,9 @@ def _kernel_tables(pair):
 @pytest.mark.parametrize("pressed", [False, True])
 def test_contact_points_are_base_points_from_minima(side, pressed):
     """The same minima (DIFF's, plus one off the wheel profile) give base.points_from_minima's
-    points and base.overlapping_minima's seeds (the backends' own path: rotations from the
-    configurations, the gaps, the flags); the configuration with the off-profile point has none
-    and is flagged."""
+    points, and as seeds exactly those points' configurations and y_w (the backends' own path:
+    rotations from the configurations, the gaps, the flags); the configuration with the
+    off-profile point has none and is flagged."""
     gy, yaw, roll = table_9_sample(300, seed=5)
     sign = 1.0 if side == "left" else -1.0
     gy, roll = sign * gy, sign * roll
@@ -108,8 +108,10 @@ def test_contact_points_are_base_points_from_minima(side, pressed):
         unusable = np.zeros(gy.size, dtype=bool)
         seeds = nn_polish.overlapping(0, index, x, y, *inputs[:4], unusable, PAIR.wheel_table.kernel_arrays(),
                                       PAIR.rail_table.kernel_arrays(), PAIR.nominal_radius)
-        expected = overlapping_minima(PAIR, config, index[keep], x[keep], y[keep])
-        assert unusable[7] and np.array_equal(seeds[0], expected[0]) and np.array_equal(seeds[1], expected[1])
+        assert unusable[7]
+        got_order, order = np.lexsort((seeds[1], seeds[0])), np.lexsort((reference.wheel[:, 1], reference.config))
+        assert np.array_equal(seeds[0][got_order], reference.config[order])
+        assert np.array_equal(seeds[1][got_order], reference.wheel[order, 1])
 
 
 def test_polish_reaches_diff_minima():
