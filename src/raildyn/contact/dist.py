@@ -117,6 +117,22 @@ class Dist(ScalarEquationBackend):
 
     # ------------------------------------------------------------------ search (dist_search.py)
     def _find_impl(self, config: Configuration) -> ContactPoints:
+        index, rows = self._extrema(config)
+        x, y, Q, rail_y, rail_x, penetration = rows.T
+        return make_points(self.pair, config, index, columns(x, y, -Q), columns(rail_x, rail_y),
+                           np.ascontiguousarray(penetration))
+
+    def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
+        """The configurations and y_w [m] of the points DIST finds (configurations with a vertical
+        position), without assembling them (the patches assemble the regions' own humps)."""
+        self.calls += 1
+        self.configurations += config.size
+        index, rows = self._extrema(config)
+        return index, rows[:, 1]
+
+    def _extrema(self, config: Configuration):
+        """The extrema of eq (32) of all configurations (dist_search.py), in blocks shared by threads
+        for a large batch: their configuration indices and rows of dist_search.FIELDS."""
         R = config.rotation()
         has_gz = config.vertical_position is not None
         gz = config.vertical_position if has_gz else np.zeros(config.size)
@@ -132,5 +148,4 @@ class Dist(ScalarEquationBackend):
         parts = in_blocks(search, config.size)
         index = np.concatenate([part[0] for part in parts]) if parts else np.zeros(0, dtype=int)
         rows = np.concatenate([part[1] for part in parts]) if parts else np.zeros((0, len(dist_search.FIELDS)))
-        x, y, Q, rail_y, rail_x, penetration = rows.T
-        return make_points(pair, config, index, columns(x, y, -Q), columns(rail_x, rail_y), np.ascontiguousarray(penetration))
+        return index, rows

@@ -119,7 +119,7 @@ def dist_seeds(points):
     return points.config, points.wheel[:, 1]
 
 
-@pytest.mark.parametrize("method", ["DIFF", "TABLE", "NN"])
+@pytest.mark.parametrize("method", ["DIFF", "DIST", "TABLE", "NN"])
 @pytest.mark.parametrize("side", ["left", "right"])
 def test_region_seeds_are_the_methods_overlapping_points(method, side):
     # the seeds skip assembling the contact points: they must be exactly the points find()
