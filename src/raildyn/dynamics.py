@@ -318,8 +318,9 @@ class VehicleModel:
         wheels[1, :w] = wheels[1, w:] = q[ws, 5]
         wheels[2, :w], wheels[2, w:] = q[ws, 3], -q[ws, 3]
         wheels[3, :w] = wheels[3, w:] = gz
+        key = wheels.tobytes()
         for cached, points in self._contact_cache:
-            if np.array_equal(cached, wheels):
+            if cached == key:
                 return points, gy, gz
         if np.isfinite(wheels).all() and np.abs(wheels[1:3]).max() <= MAX_ANGLE:
             config = Configuration(wheels[0], wheels[1], wheels[2], wheels[3], 1.0)   # make_configuration's checks
@@ -333,7 +334,7 @@ class VehicleModel:
             points = self.backend.find_configurations(config)
             self.points_found += points.size
         self.contacts_used += points.size
-        self._contact_cache = [(wheels, points)] + self._contact_cache[:1]
+        self._contact_cache = [(key, points)] + self._contact_cache[:1]
         return points, gy, gz
 
     def contact(self, kin, q, suspension_moment, record: dict | None = None):
