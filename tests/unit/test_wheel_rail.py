@@ -1,0 +1,79 @@
+"""The wheel-rail forces on a wheelset (wheel_rail.py) against their definitions: a wheelset centred
+on straight track with its two contacts mirror images of each other gets mirrored contact forces,
+no net lateral force or yaw and roll moment; each normal force is Hertz's K p^1.5 (1 + c p') along
+the rail normal of eq (17); and without creep the moment about the centre is arm x force."""
+
+import numpy as np
+import pytest
+
+from raildyn.contact.creep import KALKER_TABLES, get_creep_model
+from raildyn.contact.normal import contact_modulus, hertz_stiffness
+from raildyn.wheel_rail import wheel_rail_forces
+
+SPEED, R0, GZ, G = 10.0, 0.46, 0.46, 82e9
+E, NU = 210e9, 0.28
+
+
+def forces(creep, velocity_z=0.0, damping=10.0, slope=0.04, penetration=60e-6):
+    """Two contacts of one wheelset (body 0): the left wheel's (configuration 0) at y_r = 0.75 m
+    with rail slope b' = -slope, and the right wheel's as the left one of the mirrored wheelset
+    (configuration 1), the same numbers."""
+    normal = np.array([0.0, slope, 1.0]) / np.hypot(1.0, slope)        # eq (17) with b' = -slope
+    rail = np.array([[0.0, 0.75, 0.0], [0.0, 0.75, 0.0]])
+    curvatures_wheel = np.array([[1 / R0, -2.0], [1 / R0, -2.0]])
+    curvatures_rail = np.array([[0.0, 3.3], [0.0, 3.3]])
+    frame = np.eye(3)[None]
+    axle = np.array([[0.0, 1.0, 0.0]])
+    velocity = np.array([[SPEED, 0.0, velocity_z]])
+    omega = np.array([[0.0, SPEED / R0, 0.0]])
+    model = get_creep_model("shen-hedrick-elkins")
+    return wheel_rail_forces(1, np.array([0]), np.array([0, 1]), rail, np.array([normal, normal]),
+                             np.full(2, penetration), curvatures_wheel, curvatures_rail, frame, velocity, omega.copy(),
+                             np.array([SPEED / R0]), axle, np.zeros(1), np.array([GZ]), np.zeros((1, 3)),
+                             float(contact_modulus(E, NU)), damping, creep, True, model.saturates, model.code,
+                             model.kernel_parameters(), 0.4, G, NU, SPEED, SPEED, np.array([0.05 * SPEED / R0]),
+                             *KALKER_TABLES), normal
+
+
+@pytest.mark.parametrize("creep", [False, True])
+def test_a_centred_wheelset_gets_mirrored_forces(creep):
+    (force, moment, N, force_aux, status, _), normal = forces(creep)
+    assert status == 0
+    assert N[0] == N[1] > 0.0
+    left, right = force_aux
+    assert np.allclose(right, left * [1.0, -1.0, 1.0], rtol=1e-12, atol=1e-9 * N[0])
+    assert abs(force[0, 1]) <= 1e-9 * N[0]                               # no net lateral force
+    assert abs(moment[0, 0]) <= 1e-9 * N[0] and abs(moment[0, 2]) <= 1e-9 * N[0]   # nor roll or yaw
+
+
+def test_normal_force_is_hertz_along_the_rail_normal():
+    damping, penetration, rate = 10.0, 60e-6, 0.01
+    # the wheelset moving down at 0.01 m/s presses both contacts at that rate along their normals
+    (force, moment, N, force_aux, status, _), normal = forces(False, velocity_z=-rate, damping=damping,
+                                                              penetration=penetration)
+    A, B = 0.5 * (1 / R0 + 0.0), 0.5 * (-2.0 + 3.3)
+    K = hertz_stiffness(A, B, E, NU)
+    expected = K * penetration**1.5 * (1.0 + damping * rate * normal[2])
+    assert status == 0
+    assert N == pytest.approx([expected, expected], rel=1e-12)
+    assert np.allclose(force_aux[0], N[0] * normal, rtol=1e-12, atol=0.0)
+    # without creep: the moment about the centre is the sum of arm x force
+    # (the track frame is the fixed frame here: the contact forces in the auxiliary frame are the
+    # fixed frame's, the right wheel's already mirrored back)
+    arms = np.array([[0.0, 0.75, -GZ], [0.0, -0.75, -GZ]])
+    assert np.allclose(force_aux[1], force_aux[0] * [1.0, -1.0, 1.0], rtol=1e-12, atol=0.0)
+    assert np.allclose(moment[0], np.cross(arms, force_aux).sum(axis=0), rtol=1e-12, atol=1e-9 * N[0])
+    assert np.allclose(force[0], force_aux.sum(axis=0), rtol=1e-12, atol=1e-9 * N[0])
+    assert force[0, 2] == pytest.approx(2 * expected * normal[2], rel=1e-12)
+
+
+def test_non_convex_contact_is_reported():
+    normal = np.array([0.0, 0.0, 1.0])
+    model = get_creep_model("kalker-linear")
+    status = wheel_rail_forces(1, np.array([0]), np.array([0]), np.array([[0.0, 0.75, 0.0]]), normal[None],
+                               np.array([1e-5]), np.array([[-1.0, 1.0]]), np.array([[0.0, 1.0]]), np.eye(3)[None],
+                               np.array([[SPEED, 0.0, 0.0]]), np.zeros((1, 3)), np.array([SPEED / R0]),
+                               np.array([[0.0, 1.0, 0.0]]), np.zeros(1), np.array([GZ]), np.zeros((1, 3)),
+                               float(contact_modulus(E, NU)), 10.0, False, True, model.saturates, model.code,
+                               model.kernel_parameters(), 0.4, G, NU, SPEED, SPEED, np.array([1.0]), *KALKER_TABLES)[4]
+    assert status == 1                                                    # A < 0: Hertz needs a convex gap
