@@ -57,7 +57,7 @@ import numpy as np
 from numba import njit
 
 from .contact import backend_for
-from .contact.base import MAX_ANGLE, Configuration, make_configuration
+from .contact.base import checked_configuration
 from .contact.creep import KALKER_TABLES, get_creep_model, reference_speed
 from .contact.normal import POISSON_STEEL, YOUNGS_MODULUS_STEEL, contact_modulus
 from .contact.patches import region_contacts
@@ -322,10 +322,7 @@ class VehicleModel:
         for cached, points in self._contact_cache:
             if cached == key:
                 return points, gy, gz
-        if np.isfinite(wheels).all() and np.abs(wheels[1:3]).max() <= MAX_ANGLE:
-            config = Configuration(wheels[0], wheels[1], wheels[2], wheels[3], 1.0)   # make_configuration's checks
-        else:
-            config = make_configuration(*wheels, "left")  # raises the error that names the input
+        config = checked_configuration(wheels, "left")
         if wr.patches == "region":
             seeds = self.backend.region_seeds(config)
             self.points_found += seeds[0].size

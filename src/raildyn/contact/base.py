@@ -208,7 +208,6 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
     if side not in SIDES:
         raise OptionError(f"{side!r} is not recognized in option 'side'. Possible values are {list(SIDES)}")
     arrays = [lateral_displacement, yaw, roll] + ([] if vertical_position is None else [vertical_position])
-    names = ["lateral_displacement", "yaw", "roll", "vertical_position"]
     if all(type(a) in _SCALARS for a in arrays) and all(map(math.isfinite, arrays)) and max(abs(yaw), abs(roll)) <= MAX_ANGLE:
         block = np.array(arrays, dtype=float).reshape(len(arrays), 1)   # one configuration, valid: the checks below
         return Configuration(block[0], block[1], block[2], block[3] if vertical_position is not None else None, SIDES[side])
@@ -220,19 +219,26 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
     block = np.empty((len(arrays),) + shape)                 # one copy; its rows are the inputs
     for i, a in enumerate(arrays):
         block[i] = a
-    arrays = list(block.reshape(len(arrays), block[0].size))
-    if not np.isfinite(block).all():
-        for name, a in zip(names, arrays):
+    return checked_configuration(block.reshape(len(arrays), block[0].size), side)
+
+
+def checked_configuration(rows: np.ndarray, side: str) -> Configuration:
+    """The configurations of rows (3 or 4, n) of floats: Gy, yaw, roll [m, rad, rad] and, with a
+    fourth row, Gz [m], checked as :func:`make_configuration` checks them (finite, |yaw|, |roll|
+    <= MAX_ANGLE); ``side`` "left" or "right"."""
+    names = ["lateral_displacement", "yaw", "roll", "vertical_position"]
+    if not np.isfinite(rows).all():
+        for name, a in zip(names, rows):
             if not np.isfinite(a).all():
                 bad = a[~np.isfinite(a)][0]
                 raise ContactError(f"{name} = {bad} is not a finite number; contact detection needs finite inputs")
-    for name, a in zip(("yaw", "roll"), arrays[1:3]):
-        if a.size and np.abs(a).max() > MAX_ANGLE:
-            bad = a[np.argmax(np.abs(a))]
-            raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= {MAX_ANGLE} rad "
-                               f"(a wheelset turned this far is off the track)")
-    gz = arrays[3] if vertical_position is not None else None
-    return Configuration(arrays[0], arrays[1], arrays[2], gz, SIDES[side])
+    if rows.shape[1] and np.abs(rows[1:3]).max() > MAX_ANGLE:
+        for name, a in zip(("yaw", "roll"), rows[1:3]):
+            if np.abs(a).max() > MAX_ANGLE:
+                bad = a[np.argmax(np.abs(a))]
+                raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= "
+                                   f"{MAX_ANGLE} rad (a wheelset turned this far is off the track)")
+    return Configuration(rows[0], rows[1], rows[2], rows[3] if len(rows) == 4 else None, SIDES[side])
 
 
 _REGISTRY: dict[str, type[ContactBackend]] = {}
