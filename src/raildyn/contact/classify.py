@@ -134,30 +134,6 @@ class LineClassifier:
         return cls(arrays["band_counts"], arrays["low_lines"], arrays["high_lines"])
 
 
-class TableClassifier:
-    """k of the nearest node of a regular grid of counts ``counts`` (n_alpha, n_beta, n_gy)
-    spanning [low, high] (3,) in (alpha, beta, gy)."""
-
-    def __init__(self, counts: np.ndarray, low: np.ndarray, high: np.ndarray):
-        self.counts = np.asarray(counts, dtype=np.uint8)
-        self.low, self.high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
-
-    def predict(self, yaw, roll, gy) -> np.ndarray:
-        """k at configurations inside the grid's span (rounding at its faces stays on the grid)."""
-        phi = np.stack([np.ravel(yaw), np.ravel(roll), np.ravel(gy)], axis=-1)
-        last = np.array(self.counts.shape) - 1
-        node = np.rint((phi - self.low) / (self.high - self.low) * last).astype(int)
-        node = np.minimum(np.maximum(node, 0), last)
-        return self.counts[node[:, 0], node[:, 1], node[:, 2]].astype(int)
-
-    def to_arrays(self) -> dict[str, np.ndarray]:
-        return {"counts": self.counts, "low": self.low, "high": self.high}
-
-    @classmethod
-    def from_arrays(cls, arrays: dict) -> "TableClassifier":
-        return cls(arrays["counts"], arrays["low"], arrays["high"])
-
-
 class TransitionClassifier:
     """k from where the count changes along the gy lines of the Table 3 grid
     (:func:`~raildyn.contact.training_data.table_3_transitions`), interpolated between lines.
