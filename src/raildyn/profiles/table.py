@@ -103,15 +103,12 @@ class HermiteTable:
         P = p1 - (c0_ + c1_ + c2_)
         M = h * m1 - (c1_ + 2 * c2_)
         C = h**2 * c1 - 2 * c2_
-        # f(s) = sum_k c_k s^k on s in [0, 1] matching (f, h f', h^2 f'') at both ends
+        # per cell the coefficients of f(s) = sum_k c_k s^k on s in [0, 1] matching (f, h f', h^2 f'')
+        # at both ends (f' and f'' are its derivatives divided by h and h^2)
         c = (c0_, c1_, c2_, 10 * P - 4 * M + 0.5 * C, -15 * P + 7 * M - C, 6 * P - 3 * M + 0.5 * C)
-        # per cell the coefficients in s of f (6), of f' (d/dx = d/ds / h) and of f'' (zero-padded)
-        slope = [k * c[k] / h for k in range(1, 6)]
-        curvature = [(k * (k - 1)) * c[k] / h**2 for k in range(2, 6)]
-        zero = np.zeros_like(h)
-        self._coefficients = np.ascontiguousarray(np.array([c, [*slope, zero], [*curvature, zero, zero]]).transpose(2, 0, 1))
+        self._coefficients = np.ascontiguousarray(np.array(c).T)
         self._section_last = counts - 1
-        self._exact_cells = ~np.isfinite(self._coefficients.sum(axis=(1, 2)))
+        self._exact_cells = ~np.isfinite(self._coefficients.sum(axis=1))
         self._exact_slope_cells = self._exact_cells.copy()
         self._exact_value_cells = self._exact_cells.copy()
         self._exact_mean_cells = self._exact_cells.copy()
@@ -179,18 +176,23 @@ _MEAN_TOLERANCE = 1e-6
 
 # The packed layout of a table for compiled code (one float64 array: one argument, no tuple of
 # arrays to unpack at every call): a header [lo, hi, J inner joins, N cells, key, exact (f, f',
-# f'') at lo, exact (f, f', f'') at hi], the joins (J),
-# per section (J + 1) its start, cell width, last local cell and first cell, the four flag rows
-# (N each, 1.0 = exact; the _VALUE, _SLOPE, _ALL and _MEAN kinds), then 18 coefficients per cell
-# (f: 6, f': 5 and a 0, f'': 4 and two 0; powers of s rising).
+# f'') at lo, exact (f, f', f'') at hi], the joins (J), per section (J + 1) its start, its cells'
+# inverse width, last local cell and first cell, then one record of _RECORD floats per cell: the
+# 6 coefficients of f (powers of s rising) and the cell's exact-fallback flags (bit k set: kind k
+# hands the cell to the exact function), padded. A look-up reads one record (64 bytes) and
+# derives f' and f'' from f's coefficients.
 _HEADER = 11
+_RECORD = 8
 
 
 def _pack(lo, hi, joins, start, step, last, offset, flags, coefficients, key, ends) -> np.ndarray:
-    """The packed array of a table (layout above); ``flags`` (4, N) by kind; ``ends`` the exact
-    (f, f', f'') at lo and at hi (6,)."""
+    """The packed array of a table (layout above); ``flags`` (4, N) by kind; ``coefficients`` (N,
+    6); ``ends`` the exact (f, f', f'') at lo and at hi (6,)."""
     header = np.array([lo, hi, joins.size, coefficients.shape[0], key, *ends], dtype=float)
-    return np.concatenate([header, joins, start, step, last, offset, np.ravel(flags).astype(float), np.ravel(coefficients)])
+    records = np.zeros((coefficients.shape[0], _RECORD))
+    records[:, :6] = coefficients
+    records[:, 6] = np.asarray(flags, dtype=np.int64).T @ (1 << np.arange(len(flags)))
+    return np.concatenate([header, joins, start, 1.0 / step, last, offset, records.ravel()])
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -201,19 +203,22 @@ def _polynomial(x, table):
     packed, kind = table
     if not (packed[0] <= x <= packed[1]):
         return np.nan, np.nan, np.nan, False
-    joins, cells = int(packed[2]), int(packed[3])
-    section = np.searchsorted(packed[_HEADER:_HEADER + joins], x, side="right")
+    joins = int(packed[2])
+    section = 0                                   # a handful of joins: a scan beats a bisection
+    while section < joins and x >= packed[_HEADER + section]:
+        section += 1
     sections = _HEADER + joins
-    t = (x - packed[sections + section]) / packed[sections + joins + 1 + section]
+    inverse = packed[sections + joins + 1 + section]
+    t = (x - packed[sections + section]) * inverse
     local = min(int(t), int(packed[sections + 2 * (joins + 1) + section]))
     cell = int(packed[sections + 3 * (joins + 1) + section]) + local
     s = t - local
-    flags = sections + 4 * (joins + 1)
-    c = flags + 4 * cells + 18 * cell
-    f = packed[c] + s * (packed[c + 1] + s * (packed[c + 2] + s * (packed[c + 3] + s * (packed[c + 4] + s * packed[c + 5]))))
-    df = packed[c + 6] + s * (packed[c + 7] + s * (packed[c + 8] + s * (packed[c + 9] + s * packed[c + 10])))
-    ddf = packed[c + 12] + s * (packed[c + 13] + s * (packed[c + 14] + s * packed[c + 15]))
-    return f, df, ddf, packed[flags + kind * cells + cell] != 0.0
+    c = sections + 4 * (joins + 1) + _RECORD * cell
+    c0, c1, c2, c3, c4, c5 = packed[c], packed[c + 1], packed[c + 2], packed[c + 3], packed[c + 4], packed[c + 5]
+    f = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+    df = inverse * (c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * (5.0 * c5)))))
+    ddf = inverse * inverse * (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * (20.0 * c5))))
+    return f, df, ddf, (int(packed[c + 6]) >> kind) & 1 != 0
 
 
 @njit(cache=True, nogil=True)
