@@ -47,7 +47,7 @@ def main() -> None:
     print(f"handed to DIFF: {handed.size} of {gy.size} ({100 * handed.size / gy.size:.2f} %), their DIFF call "
           f"{fallback * 1e6:.3f} us per configuration of the batch (the floor they set)")
     model, kernel = nn.model, nn.kernel_arguments
-    left, polish_tables = (gy, yaw, roll, 1.0), (kernel[6], kernel[9], kernel[11])   # wheel, rail's slope, r0
+    left, polish_tables = (gy, yaw, roll, 1.0), (kernel[6], kernel[8], kernel[10])   # wheel, rail, r0
     minima = nn_polish.network_minima(0, gy.size, *left, *kernel[:6], *polish_tables)
     inputs = nn_polish.inputs(config)
     parts = {
@@ -59,8 +59,8 @@ def main() -> None:
         "network minima, no polish": lambda: nn_polish.network_minima(
             0, gy.size, *left, *networks_only.kernel_arguments[:6], *polish_tables),
         "network minima, polished": lambda: nn_polish.network_minima(0, gy.size, *left, *kernel[:6], *polish_tables),
-        "contact points": lambda: point_geometry.contact_points(0, *minima[:3], gy, yaw, roll, gy, False, 1.0,
-                                                                minima[3].copy(), *kernel[6:9], *kernel[10:]),
+        "contact points": lambda: point_geometry.assemble_points(0, *minima[:8], gy, False, 1.0, minima[8].copy(),
+                                                                 *kernel[6:]),
         "whole kernel": lambda: nn_polish.find_points(0, gy.size, *inputs, *kernel),
     }
     print("parts of a batched call (one thread):")

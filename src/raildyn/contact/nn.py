@@ -203,15 +203,14 @@ class NeuralNetwork(ContactBackend):
         self.model = load_model(default_weights(pair) if weights is None else weights, pair)
         self.classifier = self.model.transitions if self.settings["classifier"] == "transitions" else self.model.lines
         #: the kernels' arguments after the configurations' (nn_polish.find_points); the polish
-        # reads the rail's b' exactly, its b'' (the Newton step and eq 38 only) from the
-        # polynomial also in the cells where it misses by more than 1e-4 (the gauge face: 0.35 %
-        # at worst): a call into the exact function costs more than a whole polish
+        # reads the tables as the vertical gaps do (the "all" kind), so that its last evaluation
+        # of a point gives that point's gap (for UIC60 the exact function is then called in the
+        # same cells as for b' alone)
         self.kernel_arguments = (self.model.kernel_array(), self.classifier.kernel_array(), _RANGE_TOLERANCE,
                                  int(steps), np.array([0.0, -_RESTART_OFFSET, _RESTART_OFFSET]), _MAX_NEWTON_STEP,
                                  pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"),
-                                 pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("slope"),
-                                 pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW,
-                                 pair.wheel_domain, pair.rail_domain)
+                                 pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("mean"),
+                                 pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
         *fields, fallback = nn_polish.blocks(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,

@@ -390,5 +390,6 @@ def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, wheel, wheel
     and the configurations handed to DIFF, as there."""
     index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table)
     unusable = handed != 0
-    seed_index, seed_y = nn_polish.overlapping(first, index, x, y, gy, yaw, roll, gz, unusable, wheel, rail, r0)
+    gap = point_geometry.gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)[2]
+    seed_index, seed_y = nn_polish.overlapping(first, index, y, gap, gz, unusable)
     return seed_index, seed_y, np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first

@@ -13,6 +13,7 @@ from raildyn.contact.base import make_configuration, points_from_minima, rotatio
 from raildyn.contact.classify import LineClassifier
 from raildyn.contact.diff_search import rotation_entries
 from raildyn.contact.metrics import table_9_sample, touching_height
+from raildyn.contact.nn import NeuralNetwork
 from raildyn.contact.network import Layout, evaluate, evaluate_packed, fast_tanh, pack
 from raildyn.contact.pair import CURVATURE_WINDOW
 from raildyn.rotation import rz_rx_into
@@ -106,8 +107,9 @@ def test_contact_points_are_base_points_from_minima(side, pressed):
         assert np.allclose(value, expected, rtol=1e-14, atol=1e-15), name
     if pressed:
         unusable = np.zeros(gy.size, dtype=bool)
-        seeds = nn_polish.overlapping(0, index, x, y, *inputs[:4], unusable, PAIR.wheel_table.kernel_arrays(),
-                                      PAIR.rail_table.kernel_arrays(), PAIR.nominal_radius)
+        gap = point_geometry.gaps(0, index, x, y, *inputs[:3], unusable, PAIR.wheel_table.kernel_arrays(),
+                                  PAIR.rail_table.kernel_arrays(), PAIR.nominal_radius)[2]
+        seeds = nn_polish.overlapping(0, index, y, gap, inputs[3], unusable)
         assert unusable[7]
         got_order, order = np.lexsort((seeds[1], seeds[0])), np.lexsort((reference.wheel[:, 1], reference.config))
         assert np.array_equal(seeds[0][got_order], reference.config[order])
@@ -121,15 +123,35 @@ def test_polish_reaches_diff_minima():
     points = backend_for("DIFF", PAIR).find(gy, yaw, roll)
     R, rot = np.empty((3, 3)), np.empty(11)
     offsets = np.array([0.0, -2.5 * MM, 2.5 * MM])
-    wheel, rail = PAIR.wheel_table.kernel_arrays(), PAIR.rail_table.kernel_arrays("slope")
+    wheel, rail = PAIR.wheel_table.kernel_arrays(), PAIR.rail_table.kernel_arrays()
     error = []
     for c, (x, y, _) in zip(points.config, points.wheel):
         rz_rx_into(yaw[c], roll[c], R)
         rotation_entries(R, rot)
-        px, py = nn_polish.polish(rot, gy[c], x + 0.02 * MM, y - 0.02 * MM, 5, offsets, 6 * MM, wheel, rail,
-                                  PAIR.nominal_radius)
+        px, py, _, _ = nn_polish.polish(rot, gy[c], x + 0.02 * MM, y - 0.02 * MM, 5, offsets, 6 * MM, wheel, rail,
+                                        PAIR.nominal_radius)
         error.append(max(abs(px - x), abs(py - y)))
     assert np.max(error) < 1e-9
+
+
+@pytest.mark.parametrize("steps", [0, 5])
+def test_network_minima_carry_the_gaps_of_their_points(steps):
+    """The profile quantities network_minima keeps from each point's last evaluation (the polish's,
+    or one at the network's point without it) are point_geometry.gaps' at the points it returns,
+    the off-profile flags included."""
+    nn = NeuralNetwork(PAIR, newton_steps=steps)
+    gy, yaw, roll = table_9_sample(3000, seed=10)
+    for side in (1.0, -1.0):
+        minima = nn_polish.network_minima(0, gy.size, side * gy, yaw, side * roll, side, *nn.kernel_arguments[:7],
+                                          nn.kernel_arguments[8], PAIR.nominal_radius)
+        index, p_w, *kept, unusable = minima
+        again = unusable.copy()
+        expected = point_geometry.gaps(0, index, p_w[:, 0].copy(), p_w[:, 1].copy(), side * gy, yaw, side * roll, again,
+                                       PAIR.wheel_table.kernel_arrays(), PAIR.rail_table.kernel_arrays(),
+                                       PAIR.nominal_radius)
+        assert index.size > gy.size and np.array_equal(again, unusable)
+        for name, got, value in zip(("p_w", "rail_xy", "gap", "r", "dr", "b", "db"), (p_w, *kept), expected):
+            assert np.allclose(got, value, rtol=1e-14, atol=1e-16, equal_nan=True), name
 
 
 def test_large_batches_equal_one_configuration_at_a_time():
