@@ -318,17 +318,19 @@ def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_dom
     return _unique(found[:count]), flagged
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def difference_derivatives(rot, x, r, dr, ddr, Q, db, ddb):
     """First and second derivatives (D_x, D_y, D_xx, D_xy, D_yy) of D (eqs 36-37) at the wheel
     point (x, y) of radius r, slopes r', r'' and Q = sqrt(r^2 - x^2), b' and b'' at the rail
     point below it (eq 35)."""
     r21, r22, r23, r32, r33 = rot[3], rot[4], rot[5], rot[7], rot[8]
     # derivatives of p_w = (x, y, -Q): first (1, 0, x/Q), (0, 1, -r r'/Q); second only in z
-    zx, zy = x / Q, -r * dr / Q
-    zxx = r * r / Q**3
-    zxy = -x * r * dr / Q**3
-    zyy = -(dr * dr + r * ddr) / Q + (r * dr) ** 2 / Q**3
+    q1 = 1.0 / Q
+    q3 = q1 * q1 * q1
+    zx, zy = x * q1, -r * dr * q1
+    zxx = r * r * q3
+    zxy = -x * r * dr * q3
+    zyy = -(dr * dr + r * ddr) * q1 + (r * dr) ** 2 * q3
     r2x, r2y = r21 + r23 * zx, r22 + r23 * zy
     D_x = r33 * zx - db * r2x                                      # eq (36), r31 = 0
     D_y = r32 + r33 * zy - db * r2y

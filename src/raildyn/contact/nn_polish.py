@@ -61,7 +61,8 @@ def _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step):
     gradient = np.sqrt(D_x * D_x + D_y * D_y)
     if not np.isfinite(gradient):
         gradient = np.inf
-    dx, dy = -(D_yy * D_x - D_xy * D_y) / det, -(D_xx * D_y - D_xy * D_x) / det
+    inverse = 1.0 / det
+    dx, dy = -(D_yy * D_x - D_xy * D_y) * inverse, -(D_xx * D_y - D_xy * D_x) * inverse
     if not (minimum and dx * dx + dy * dy < max_step * max_step):
         dx = dy = 0.0
     return minimum, gradient, dx, dy, values
