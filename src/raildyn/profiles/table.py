@@ -9,8 +9,9 @@ exact fallback flags of the quantity they need (all three, f' alone for DIFF's g
 
 The nodes are laid out section by section: no cell straddles a join of the profile's sections,
 and the node on a join takes the one-sided values of the section it closes or opens, so jumps of
-f' or f'' at joins are kept exactly as the sections have them. These values are taken 10 nm inside
-the section and carried to the join by a second-order Taylor step (error 5e-17 m^2 f'''): the
+f' or f'' at joins are kept exactly as the sections have them. These values are taken 100 nm
+inside the section and carried to the join by a third-order Taylor step (f''' from f'' there and
+200 nm inside; error of order 1e-21 m^3 f''''): the
 profiles' sections do not meet exactly (UIC60's arcs leave 84 nm steps in w), so an exact
 function that inverts a coordinate change (the rail's b(y_r)) is meaningless within a few nm
 of a join. Runs of cells whose polynomial misses f' (below) are laid out again as sections of
@@ -272,6 +273,12 @@ def _table_kernel(x, even, table):
 
 
 def _one_sided(exact: ExactFunction, x: np.ndarray, inside: np.ndarray):
-    """(f, f', f'') at x from the exact values ``inside`` [m] away (second-order Taylor step back)."""
+    """(f, f', f'') at x from the exact values ``inside`` [m] away, by a third-order Taylor step
+    back with f''' from f'' there and twice as far inside (where inside is 0, the values at x)."""
     f, df, ddf = exact(x + inside)
-    return f - inside * (df - 0.5 * inside * ddf), df - inside * ddf, ddf
+    ddf_further = exact(x + 2.0 * inside)[2]
+    away = inside != 0.0
+    third = np.zeros_like(ddf)
+    third[away] = (ddf_further[away] - ddf[away]) / inside[away]
+    return (f - inside * (df - inside * (0.5 * ddf - inside * third / 6.0)), df - inside * (ddf - 0.5 * inside * third),
+            ddf - inside * third)
