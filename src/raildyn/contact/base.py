@@ -153,11 +153,13 @@ class ContactPoints:
 
     @staticmethod
     def concatenate(parts: list["ContactPoints"], n_configurations: int) -> "ContactPoints":
-        """Join point sets of the same n configurations, re-sorted by configuration and |rail_y|."""
+        """Join point sets of disjoint subsets of the same n configurations (each set in the order
+        of the contract: by configuration, then |rail_y|), merged by configuration (a stable sort of
+        the few presorted runs)."""
         fields = ["config", "wheel", "rail", "penetration", "contact_angle", "rolling_radius", "normal",
                   "wheel_curvature", "rail_curvature", "fallback"]
         joined = {name: np.concatenate([getattr(p, name) for p in parts]) for name in fields}
-        order = np.lexsort((np.abs(joined["rail"][:, 1]), joined["config"]))
+        order = np.argsort(joined["config"], kind="stable")
         return ContactPoints(n_configurations, **{name: value[order] for name, value in joined.items()})
 
 
