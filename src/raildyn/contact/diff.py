@@ -48,8 +48,9 @@ from .base import Configuration, ContactBackend, ContactPoints, columns, points_
 #: 2: roots beside the profiles' joins (_join_brackets)
 REVISION = 2
 _JOIN_SAMPLES = 7           # samples of F over +-1.5 grid steps around each profile join
-_CHUNK = 512                # configurations per vectorized block (keeps the arrays in cache)
+_CHUNK = 512                # the fewest configurations per block of a batch
 _THREADS = min(os.cpu_count() or 1, 4)  # threads sharing the blocks of a large batch
+_BLOCKS_PER_THREAD = 4      # blocks per thread (an uneven share costs at most about a quarter block)
 
 
 def chunks(n: int, size: int) -> list[slice]:
@@ -58,9 +59,12 @@ def chunks(n: int, size: int) -> list[slice]:
 
 
 def in_blocks(search, n: int) -> list:
-    """``search(chunk)`` of consecutive blocks of at most _CHUNK of n configurations, the blocks
-    shared by _THREADS threads when there are several (the compiled searches release the GIL)."""
-    blocks = chunks(n, _CHUNK)
+    """``search(chunk)`` of consecutive blocks of n configurations, the blocks shared by _THREADS
+    threads when there are several (the compiled searches release the GIL): _BLOCKS_PER_THREAD
+    blocks per thread, of at least _CHUNK configurations (fewer calls into the kernels, each of
+    which takes the GIL to start and to return; NN over 1e5 configurations: 0.66 us per
+    configuration with blocks of 512, 0.57 with 12,500)."""
+    blocks = chunks(n, max(_CHUNK, -(-n // (_BLOCKS_PER_THREAD * _THREADS))))
     if len(blocks) > 1 and _THREADS > 1:
         from concurrent.futures import ThreadPoolExecutor
 

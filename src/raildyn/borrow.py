@@ -1,0 +1,53 @@
+"""Views of arrays without reference counting, for the compiled kernels' hot loops.
+
+numba counts the references to an array atomically: each array, or tuple holding one, that is
+handed to an inlined function or bound to a new name costs an atomic increment and decrement
+(about 10 ns each uncontended; more when two threads share the array, as the blocks of a batch
+share the profile tables). In the contact kernels that was a fifth of the time: NN's kernel on
+one thread took 1.36 us per configuration with its arguments as they come, 1.07 us with them
+borrowed (benchmarks/bench_nn.py). :func:`borrowed` gives a view of a C-contiguous array's memory
+that carries no reference count (other arrays are returned as they are), :func:`borrowed_table`
+the same for a profile table's (packed array, kind) pair (profiles.table.kernel_arrays).
+
+The rule that makes this safe: a kernel borrows only its own arguments, whose owner (the caller)
+keeps them alive for the whole call, and never returns or stores a borrowed view (it does not
+keep its memory alive). Arrays a kernel allocates itself are not borrowed: numba frees them
+after their last use.
+"""
+
+from __future__ import annotations
+
+import numba
+from numba import types
+from numba.extending import intrinsic, overload
+
+
+def borrowed(array):
+    """A view of ``array`` without reference counting, in compiled code (see the module
+    docstring for when it is safe); in Python the array itself."""
+    return array
+
+
+def borrowed_table(table):
+    """A profile table's (packed array, kind) with the array :func:`borrowed`."""
+    return borrowed(table[0]), table[1]
+
+
+@intrinsic
+def _data(typingctx, array):
+    """The data pointer of an array."""
+    def codegen(context, builder, signature, args):
+        return context.make_array(signature.args[0])(context, builder, value=args[0]).data
+    return types.CPointer(array.dtype)(array), codegen
+
+
+@overload(borrowed, inline="always")
+def _borrowed(array):
+    if isinstance(array, types.Array) and array.layout == "C":
+        return lambda array: numba.carray(_data(array), array.shape)
+    return lambda array: array
+
+
+@overload(borrowed_table, inline="always")
+def _borrowed_table(table):
+    return lambda table: (borrowed(table[0]), table[1])
