@@ -6,8 +6,8 @@ handed to an inlined function or bound to a new name costs an atomic increment a
 share the profile tables). In the contact kernels that was a fifth of the time: NN's kernel on
 one thread took 1.36 us per configuration with its arguments as they come, 1.07 us with them
 borrowed (benchmarks/bench_nn.py). :func:`borrowed` gives a view of a C-contiguous array's memory
-that carries no reference count (other arrays are returned as they are), :func:`borrowed_table`
-the same for a profile table's (packed array, kind) pair (profiles.table.kernel_arrays).
+that carries no reference count (writable, aligned ones), and of each such array in a tuple (a profile table's (packed
+array, kind), or a kernel's arguments at once); anything else is returned as it is.
 
 The rule that makes this safe: a kernel borrows only its own arguments, whose owner (the caller)
 keeps them alive for the whole call, and never returns or stores a borrowed view (it does not
@@ -22,15 +22,11 @@ from numba import types
 from numba.extending import intrinsic, overload
 
 
-def borrowed(array):
-    """A view of ``array`` without reference counting, in compiled code (see the module
-    docstring for when it is safe); in Python the array itself."""
-    return array
-
-
-def borrowed_table(table):
-    """A profile table's (packed array, kind) with the array :func:`borrowed`."""
-    return borrowed(table[0]), table[1]
+def borrowed(value):
+    """``value`` with its C-contiguous arrays (it, or those in a tuple) as views without reference
+    counting, in compiled code (see the module docstring for when it is safe); in Python the
+    value itself."""
+    return value
 
 
 @intrinsic
@@ -41,13 +37,18 @@ def _data(typingctx, array):
     return types.CPointer(array.dtype)(array), codegen
 
 
+@numba.njit(inline="always")
+def _view(array):
+    return numba.carray(_data(array), array.shape)
+
+
 @overload(borrowed, inline="always")
-def _borrowed(array):
-    if isinstance(array, types.Array) and array.layout == "C":
-        return lambda array: numba.carray(_data(array), array.shape)
-    return lambda array: array
-
-
-@overload(borrowed_table, inline="always")
-def _borrowed_table(table):
-    return lambda table: (borrowed(table[0]), table[1])
+def _borrowed(value):
+    if isinstance(value, types.Array) and value.layout == "C" and value.mutable and value.aligned:
+        return lambda value: _view(value)
+    if isinstance(value, types.BaseTuple):
+        items = "".join(f"borrowed(value[{i}]), " for i in range(len(value)))
+        scope = {"borrowed": borrowed}
+        exec(f"def impl(value):\n    return ({items})", scope)
+        return scope["impl"]
+    return lambda value: value

@@ -56,6 +56,7 @@ import numpy as np
 
 from numba import njit
 
+from .borrow import borrowed
 from .contact import backend_for
 from .contact.base import checked_configuration
 from .contact.creep import KALKER_TABLES, get_creep_model, reference_speed
@@ -80,6 +81,10 @@ def equations_of_motion(v, locked, mass, inertia, wheelsets, frame, kappa, omega
     curvatures, the frames' and the bodies' angular velocities, the axles and spin speeds) and
     the forces and moments on the bodies without gravity (n, 3) [N, N m] (fixed frame), at
     ``speed`` [m/s]; with ``dynamic_spin`` the wheelsets' spin accelerations follow."""
+    (v, locked, mass, inertia, wheelsets, frame, kappa, omega_frame, omega, axle, spin_speed, force,
+     moment) = borrowed(
+        (v, locked, mass, inertia, wheelsets, frame, kappa, omega_frame, omega, axle, spin_speed, force,
+         moment))
     n, w = v.shape[0], wheelsets.size
     moment = moment.copy()
     gyroscopic = np.empty(3)

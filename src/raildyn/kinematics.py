@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .borrow import borrowed
 from .track.alignment import _on_piece
 from .rotation import rz_rx_into
 
@@ -49,6 +50,8 @@ def body_kinematics(t, q, v, spin, start, speed, x_nominal, height, wheelsets, r
     (n, 3) [m], their velocities (n, 3) [m/s], the attitudes (n, 3, 3), the absolute angular
     velocities without (n, 3) and with the wheelsets' spin (n, 3) [rad/s], the axle directions
     (w, 3) and the spin speeds (w,) [rad/s], all in the fixed frame."""
+    (q, v, spin, x_nominal, height, wheelsets, radius, joins, pieces, nodes, weights) = borrowed(
+        (q, v, spin, x_nominal, height, wheelsets, radius, joins, pieces, nodes, weights))
     n = q.shape[0]
     s = np.empty(n)
     frame, attitude, rotation = np.empty((n, 3, 3)), np.empty((n, 3, 3)), np.empty((3, 3))

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .borrow import borrowed
 from .contact.creep_laws import point_forces
 from .kinematics import triple
 
@@ -101,6 +102,10 @@ def creep_forces(balance, model, parameters, wheelset, fixed, limit, velocity, o
     perturbation, the axle direction, the arm from the wheelset's centre, the contact frame
     (t_x, t_y, n) (k, 3), the creep law's inputs (creep.CreepModel.contacts, with ``contact``)
     and the creepages' reference speed [m/s]. Also returns whether every creepage was finite."""
+    (parameters, wheelset, fixed, limit, velocity, omega, axle, arm, t_long, t_lat, normal, a, b, N, mu,
+     G, c11, c22, c23, c33, contact) = borrowed(
+        (parameters, wheelset, fixed, limit, velocity, omega, axle, arm, t_long, t_lat, normal, a, b, N, mu,
+         G, c11, c22, c23, c33, contact))
     w = fixed.size
     k = wheelset.size
     creep, spin_moment = np.zeros((k, 3)), np.zeros(k)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .borrow import borrowed
 from .contact.creep import kalker_kernel
 from .contact.normal import ellipse_point
 from .kinematics import cross_into, triple
@@ -56,6 +57,10 @@ def wheel_rail_forces(n_bodies, wheelsets, config, rail, normal, penetration, wh
     With ``balance`` the spin perturbations are added to ``spin_speed`` and ``omega_total`` in
     place. Returns (force, moment, N (k,) [N], the contact forces in the auxiliary frame (k, 3)
     [N], status, value): status 0, or a code of STATUS with the offending value."""
+    (wheelsets, config, rail, normal, penetration, wheel_curvature, rail_curvature, frame, velocity,
+     omega_total, spin_speed, axle, gy, gz, suspension_moment, parameters, knots, spline, end_slopes) = borrowed(
+        (wheelsets, config, rail, normal, penetration, wheel_curvature, rail_curvature, frame, velocity,
+         omega_total, spin_speed, axle, gy, gz, suspension_moment, parameters, knots, spline, end_slopes))
     w, k = wheelsets.size, config.size
     force, moment = np.zeros((n_bodies, 3)), np.zeros((n_bodies, 3))
     N, force_aux = np.zeros(k), np.zeros((k, 3))

@@ -1,10 +1,10 @@
 """borrow.borrowed: a view of the same memory (reads and writes go to the array), the array itself
-where it is not C-contiguous, and the array itself in Python."""
+where it is not C-contiguous, tuples item by item, and the value itself in Python."""
 
 import numpy as np
 from numba import njit
 
-from raildyn.borrow import borrowed, borrowed_table
+from raildyn.borrow import borrowed
 
 
 @njit
@@ -19,7 +19,7 @@ def _write_through(a, value):
 
 @njit
 def _table_kind(table):
-    packed, kind = borrowed_table(table)
+    packed, kind = borrowed(table)
     return packed[1], kind
 
 
@@ -29,7 +29,7 @@ def test_borrowed_view_is_the_array_memory():
         assert a.flat[0] == 7.0 and total == a.sum() and shape == a.shape
 
 
-def test_borrowed_table_keeps_the_kind():
+def test_borrowed_tuple_item_by_item():
     assert _table_kind((np.array([1.0, 2.0]), 3)) == (2.0, 3)
     table = (np.zeros(2), 1)
-    assert borrowed_table(table)[0] is table[0] and borrowed(table[0]) is table[0]
+    assert borrowed(table) is table and borrowed(table[0]) is table[0]

@@ -29,6 +29,7 @@ import numpy as np
 from numba import njit
 
 from ..profiles.table import table_point, table_point_exact
+from ..borrow import borrowed
 from .point_geometry import profile_at
 
 #: Illinois/Newton steps at most (superlinear; 0.25 mm brackets shrink below 1e-12 m)
@@ -283,6 +284,9 @@ def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_dom
     """Steps 1-5 of the module docstring for one configuration (rotation entries ``rot``, shift
     gy), the tables read with their ``exact`` fallback or without: its minima's rows of FIELDS
     (m, 11) by y_w, and whether a table flagged a point (``F`` is room for the grid values)."""
+    (rot, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail, rail_slope,
+     F) = borrowed((rot, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail,
+                    rail_slope, F))
     y = side * grid
     j0, j1 = _window(rot, gy, side, grid, bounds, rail_domain, grid_step)
     flagged = False

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..borrow import borrowed, borrowed_table
+from ..borrow import borrowed
 from .classify import count_at
 from .diff import in_blocks
 from .diff_search import difference_derivatives, rotation_entries
@@ -80,7 +80,7 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
     smaller and it lies within ``max_step`` of the network point. ``wheel``, ``rail``: the tables'
     kernel arrays. Also returns the :func:`_point_values` at the network point and at the
     returned point (from the evaluations made there)."""
-    rot, offsets, wheel, rail = borrowed(rot), borrowed(offsets), borrowed_table(wheel), borrowed_table(rail)
+    rot, offsets, wheel, rail = borrowed(rot), borrowed(offsets), borrowed(wheel), borrowed(rail)
     best_x, best_y = x, y
     start = best = np.inf
     minimum, gradient, dx, dy, current = _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step)
@@ -119,7 +119,7 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     :func:`polish`'s (no polish with 0 steps); ``wheel``, ``rail``: the tables' kernel arrays."""
     gy, yaw, roll, model, classifier, offsets = (borrowed(gy), borrowed(yaw), borrowed(roll), borrowed(model),
                                                  borrowed(classifier), borrowed(offsets))
-    wheel, rail = borrowed_table(wheel), borrowed_table(rail)
+    wheel, rail = borrowed(wheel), borrowed(rail)
     size = int(model[6])
     most = 0
     for k in range(size):

@@ -56,6 +56,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..borrow import borrowed
 from .base import Configuration, ContactPoints
 from .diff_search import interpenetration_at, rotation_entries
 from .pair import CURVATURE_WINDOW
@@ -94,7 +95,9 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_slope, rail, rail
     the pair's r0, curvature window and domains [m]. Returns the contacts' fields of
     :class:`~raildyn.contact.base.ContactPoints` (config, wheel, rail, penetration, contact angle,
     rolling radius, normal, wheel and rail curvatures)."""
-    config, x, y, run, runs = _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface)
+    R, gy, gz, index, y_w, wheel, rail_surface = borrowed((R, gy, gz, index, y_w, wheel, rail_surface))
+    rot = np.empty(11)                                        # the rotation entries of one configuration
+    config, x, y, run, runs = _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot)
     k = config.size
     rotations = np.empty((k, 3, 3))
     for i in range(k):
@@ -103,7 +106,7 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_slope, rail, rail
     depth = -(gap + gz[config])                               # h at the hump, eq (39)
     # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
     # cos(theta) = 1 / sqrt(1 + b'^2) (eqs 50-53)
-    shares = _saddle_shares(R, gy, gz, config, y, depth, run, runs, wheel, r0, rail_surface)
+    shares = _saddle_shares(R, gy, gz, config, y, depth, run, runs, wheel, r0, rail_surface, rot)
     penetration = (depth - shares) / np.sqrt(1.0 + db**2)
     kept = np.flatnonzero(penetration > 0.0)
     # each configuration's contacts by |y_r| (base.make_points' order)
@@ -119,16 +122,16 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_slope, rail, rail
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface):
+def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot):
     """Steps 1, 2 and 4 for the points of configurations ``index`` (k,) at y_w (k,) [m] (R, Gy, Gz
     and [lo, hi] as in :func:`contacts`): the humps' configurations, x_w and y_w [m], ordered by
     configuration and y_w, each hump once, the run each was found in, and the runs: rows (r, 2
     _HALF + 1) of h [m] on the lattice numbers base + column, with (base, first and last column
-    sampled) (r, 3)."""
+    sampled) (r, 3). ``rot``: room for the rotation entries."""
+    R, gy, gz, index, y_w, wheel, rail_surface, rot = borrowed((R, gy, gz, index, y_w, wheel, rail_surface, rot))
     m = 2 * _HALF + 1
     h, x, y = np.full((index.size, m), np.nan), np.empty(m), np.empty(m)
     runs = np.zeros((index.size, 3), dtype=np.int64)
-    rot = np.empty(11)
     found_index, found_run = [np.int64(0) for _ in range(0)], [np.int64(0) for _ in range(0)]
     found_y, found_x = [0.0 for _ in range(0)], [0.0 for _ in range(0)]
     h_near, x_near = np.empty(_NEAR.size), np.empty(_NEAR.size)
@@ -202,16 +205,17 @@ def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _saddle_shares(R, gy, gz, index, y, h, run, runs, wheel, r0, rail_surface):
+def _saddle_shares(R, gy, gz, index, y, h, run, runs, wheel, r0, rail_surface, rot):
     """The depth [m] each hump leaves to its neighbours (step 3); humps at wheel coordinates y_w
     [m] with depths h [m] of configurations ``index``, ordered by configuration and y_w, found in
     the runs ``run`` of ``runs`` (:func:`_humps`). For neighbours i, j with the saddle s between
     them (the least h on the lattice between them, at least 0) and prominences p_i = h_i - s,
     p_j = h_j - s, hump i leaves s p_j / (p_i + p_j); a hump with neighbours on both sides leaves
-    the larger of its two shares."""
+    the larger of its two shares. ``rot``: room for the rotation entries."""
+    R, gy, gz, index, y, h, run, runs, wheel, rail_surface, rot = borrowed((R, gy, gz, index, y, h, run, runs, wheel,
+                                                                            rail_surface, rot))
     rows, limits = runs
     shares = np.zeros(index.size)
-    rot = np.empty(11)
     for i in range(index.size - 1):
         c = index[i]
         if index[i + 1] != c:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..borrow import borrowed, borrowed_table
+from ..borrow import borrowed
 from ..profiles.table import table_point, table_point_exact
 from ..rotation import rz_rx_into
 
@@ -48,8 +48,8 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
     kernel_arrays("mean")), convex towards the other body positive [1/m]."""
     wheel_y, rail_y, r_given, dr_given, b_given, db_given = (borrowed(wheel_y), borrowed(rail_y), borrowed(r_given),
                                                              borrowed(dr_given), borrowed(b_given), borrowed(db_given))
-    wheel, wheel_slope, rail, rail_slope = (borrowed_table(wheel), borrowed_table(wheel_slope), borrowed_table(rail),
-                                            borrowed_table(rail_slope))
+    wheel, wheel_slope, rail, rail_slope = (borrowed(wheel), borrowed(wheel_slope), borrowed(rail),
+                                            borrowed(rail_slope))
     k = wheel_y.size
     r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k)
     normal, wheel_curvature, rail_curvature = np.zeros((k, 3)), np.empty((k, 2)), np.zeros((k, 2))
@@ -77,7 +77,7 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
     (k,) [m], Gz = 0: the wheel point p_w (k, 3) of eq (9), the rail point's (x_r, y_r) (k, 2)
     below it (eq 35), the vertical gap p_v = D (k,) of eq (52) and r, r', b, b' (k,) there (NaN
     off the profiles)."""
-    R, gy, x_w, y_w, wheel, rail = borrowed(R), borrowed(gy), borrowed(x_w), borrowed(y_w), borrowed_table(wheel), borrowed_table(rail)
+    R, gy, x_w, y_w, wheel, rail = borrowed(R), borrowed(gy), borrowed(x_w), borrowed(y_w), borrowed(wheel), borrowed(rail)
     k = x_w.size
     p_w, rail_xy = np.empty((k, 3)), np.empty((k, 2))
     gap, r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k), np.empty(k)
