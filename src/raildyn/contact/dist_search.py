@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..borrow import borrowed
 from .diff_search import REFINE_STEPS, SAME_POINT, positive_hessian, rotation_entries
 from .point_geometry import profile_at
 
@@ -169,6 +170,8 @@ def _configuration(rot, den, gy, gz_given, has_gz, side, grid, r_grid, dr_grid, 
                    slope_g, d2_g, h_g, valid_g):
     """Steps 1-4 for one configuration: its contacts' rows of FIELDS (m, 6) by y_w (y = side grid;
     ``values`` and the grid's slope, d2, h and validity are room of the grid's size)."""
+    rot, grid, r_grid, dr_grid, inverse, wheel, rail, y, values, slope_g, d2_g, h_g, valid_g = borrowed(
+        (rot, grid, r_grid, dr_grid, inverse, wheel, rail, y, values, slope_g, d2_g, h_g, valid_g))
     n = grid.size
     cell = -1
     for j in range(n):

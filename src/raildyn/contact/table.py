@@ -55,6 +55,7 @@ import sys
 import numpy as np
 from numba import njit
 
+from ..borrow import borrowed
 from . import nn_polish, point_geometry
 from .base import Configuration, ContactBackend, ContactPoints, backend_for, register, vertical_gaps, with_diff_seeds
 from .cache import cached_arrays
@@ -342,6 +343,7 @@ def table_minima(first, last, gy, yaw, roll, side, table):
     symmetries of section 3.1.1: their configuration indices (m,) in increasing order and
     (x_w, y_w) (m,) [m]; and per configuration (last - first,) 0 where interpolated, 1 in a cell
     the table hands to DIFF, 2 outside the table."""
+    gy, yaw, roll, table = borrowed((gy, yaw, roll, table))
     width = int(table[9])
     index = np.empty((last - first) * width, dtype=np.int64)
     x, y = np.empty(index.size), np.empty(index.size)
