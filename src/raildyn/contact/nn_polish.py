@@ -69,7 +69,7 @@ def _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step):
     return minimum, gradient, dx, dy, values
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
     """The polished wheel point (x_w, y_w) [m] of the network point (x, y) of a configuration with
     rotation entries ``rot`` (diff_search.rotation_entries) and shift Gy [m]: from each start (the
@@ -117,25 +117,40 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     network, or a point off the profiles) (last - first,). ``model``: NetworkModel.kernel_array;
     ``classifier``: the classifier's packed array; ``steps``, ``offsets``, ``max_step``:
     :func:`polish`'s (no polish with 0 steps); ``wheel``, ``rail``: the tables' kernel arrays."""
-    gy, yaw, roll, model, classifier, offsets = (borrowed(gy), borrowed(yaw), borrowed(roll), borrowed(model),
-                                                 borrowed(classifier), borrowed(offsets))
-    wheel, rail = borrowed(wheel), borrowed(rail)
     size = int(model[6])
     most = 0
     for k in range(size):
         if model[8 + k] >= 0.0:
             most = k
     index = np.empty((last - first) * most, dtype=np.int64)
-    p_w, rail_xy, values = np.empty((index.size, 3)), np.empty((index.size, 2)), np.empty((index.size, _VALUES))
+    p_w, values = np.empty((index.size, 3)), np.empty((index.size, _VALUES))
     unusable = np.zeros(last - first, dtype=np.bool_)
-    # scratch: inputs, scaled inputs, [R2] and its entries, the network's outputs, its hidden
-    # layer, and per point the network's and the polished (x_w, y_w) and their _point_values
+    # scratch (_fill_minima has its layout)
     work = np.empty(26 + 6 * most + int(model[7]))
+    net_values, best_values = np.empty((most, _VALUES)), np.empty((most, _VALUES))
+    order, twin = np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
+    count = _fill_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step,
+                         wheel, rail, r0, most, index, p_w, values, unusable, work, net_values, best_values, order, twin)
+    v = values[:count]
+    return (index[:count], p_w[:count], v[:, 3:5].copy(), v[:, 5] - v[:, 6], v[:, 0].copy(), v[:, 1].copy(),
+            v[:, 6].copy(), v[:, 7].copy(), unusable)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _fill_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel, rail,
+                 r0, most, index, p_w, values, unusable, work, net_values, best_values, order, twin):
+    """:func:`network_minima`'s loop over its configurations, into the arrays it allocated (its
+    outputs, and scratch: ``work`` holds the inputs, the scaled inputs, [R2] and its entries, the
+    network's outputs, and per point the network's and the polished (x_w, y_w), then the hidden
+    layer; per point the _point_values at the network's and the polished point, an order and twin
+    flags), all borrowed here; returns the number of points."""
+    (gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, work, net_values, best_values,
+     order, twin) = borrowed((gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, work,
+                              net_values, best_values, order, twin))
+    size = int(model[6])
     phi, u, R, rot = work[0:3], work[3:6], work[6:15].reshape((3, 3)), work[15:26]
     out, net_x, net_y = work[26:26 + 2 * most], work[26 + 2 * most:26 + 3 * most], work[26 + 3 * most:26 + 4 * most]
     best_x, best_y, hidden = work[26 + 4 * most:26 + 5 * most], work[26 + 5 * most:26 + 6 * most], work[26 + 6 * most:]
-    net_values, best_values = np.empty((most, _VALUES)), np.empty((most, _VALUES))
-    order, twin = np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
     count = 0
     for c in range(first, last):
         # the left wheel with alpha >= 0 (training_data's symmetries): x_w = sx x, y_w = side y
@@ -197,9 +212,7 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
             if not np.isfinite(best_values[j, 5] - best_values[j, 6]):
                 unusable[c - first] = True                                 # off the wheel or above no rail
             count += 1
-    v = values[:count]
-    return (index[:count], p_w[:count], v[:, 3:5].copy(), v[:, 5] - v[:, 6], v[:, 0].copy(), v[:, 1].copy(),
-            v[:, 6].copy(), v[:, 7].copy(), unusable)
+    return count
 
 
 @njit(cache=True, nogil=True)
