@@ -35,8 +35,9 @@ from numba import njit, objmode
 #: the join), so that they are that section's one-sided values even where the caller's change of
 #: coordinates is ill-defined next to the join
 _ONE_SIDED = 1e-7
-#: how many times smaller the cells of a steep turn are
+#: how many times smaller the cells of a steep turn are, per level of refinement, and the levels
 _REFINE = 8
+_LEVELS = 2
 #: [m] the accuracy of :meth:`HermiteTable.value`
 _VALUE_TOLERANCE = 1e-9
 #: f'' relative to 1 + |f''| (the "all" kind): f'' enters only DIFF's Newton steps and the
@@ -63,19 +64,24 @@ class HermiteTable:
         _TABLES[self._key] = self
         self.lo, self.hi = joins[0], joins[-1]
         self._ends = np.ravel(np.array(exact(np.array([self.lo, self.hi]))).T)   # (f, f', f'') at lo, at hi
-        self._build(joins, np.full(joins.size - 1, step), np.ones(joins.size, dtype=bool))
-        # runs of cells whose f' misses (steep turns) become sections of cells _REFINE times smaller
-        edges, steps, true_join = [joins[0]], [], [True]
-        for k in range(joins.size - 1):
-            first = self._section_offset[k]
-            missed = self._exact_slope_cells[first:first + self._section_cells[k]]
-            runs = [0, *np.nonzero(missed[1:] != missed[:-1])[0] + 1, missed.size]
-            for i0, i1 in zip(runs[:-1], runs[1:]):
-                edges.append(joins[k + 1] if i1 == missed.size else joins[k] + i1 * self._section_step[k])
-                steps.append(step / _REFINE if missed[i0] else step)
-                true_join.append(i1 == missed.size)
-        if len(edges) > joins.size:
-            self._build(np.asarray(edges), np.asarray(steps), np.asarray(true_join))
+        edges, steps, true_join = joins, np.full(joins.size - 1, step), np.ones(joins.size, dtype=bool)
+        self._build(edges, steps, true_join)
+        # runs of cells whose f' misses (steep turns) become sections of cells _REFINE times
+        # smaller, _LEVELS times over
+        for _ in range(_LEVELS):
+            new_edges, new_steps, new_true = [edges[0]], [], [True]
+            for k in range(edges.size - 1):
+                first = self._section_offset[k]
+                missed = self._exact_slope_cells[first:first + self._section_cells[k]]
+                runs = [0, *np.nonzero(missed[1:] != missed[:-1])[0] + 1, missed.size]
+                for i0, i1 in zip(runs[:-1], runs[1:]):
+                    new_edges.append(edges[k + 1] if i1 == missed.size else edges[k] + i1 * self._section_step[k])
+                    new_steps.append(steps[k] / _REFINE if missed[i0] else steps[k])
+                    new_true.append(true_join[k + 1] if i1 == missed.size else False)
+            if len(new_edges) == edges.size:
+                break
+            edges, steps, true_join = np.asarray(new_edges), np.asarray(new_steps), np.asarray(new_true)
+            self._build(edges, steps, true_join)
 
     def _build(self, joins: np.ndarray, steps: np.ndarray, true_join: np.ndarray) -> None:
         """Lay out sections [joins[k], joins[k+1]] of cells at most steps[k] [m] wide; nodes on a
