@@ -154,13 +154,33 @@ class ContactPoints:
     @staticmethod
     def concatenate(parts: list["ContactPoints"], n_configurations: int) -> "ContactPoints":
         """Join point sets of disjoint subsets of the same n configurations (each set in the order
-        of the contract: by configuration, then |rail_y|), merged by configuration (a stable sort of
-        the few presorted runs)."""
+        of the contract: by configuration, then |rail_y|), merged by configuration: the merged
+        order is a stable sort of the configurations. Where few runs of rows come from one set in
+        its own order (NN's blocks with a few DIFF fall-backs), each run is copied as a slice;
+        otherwise (TABLE's transition cells) every row is gathered."""
+        if len(parts) == 1:
+            return parts[0]
         fields = ["config", "wheel", "rail", "penetration", "contact_angle", "rolling_radius", "normal",
                   "wheel_curvature", "rail_curvature", "fallback"]
-        joined = {name: np.concatenate([getattr(p, name) for p in parts]) for name in fields}
-        order = np.argsort(joined["config"], kind="stable")
-        return ContactPoints(n_configurations, **{name: value[order] for name, value in joined.items()})
+        offsets = np.concatenate([[0], np.cumsum([p.size for p in parts])])
+        order = np.argsort(np.concatenate([p.config for p in parts]), kind="stable")   # merged row -> joined row
+        part = np.searchsorted(offsets, order, side="right") - 1
+        breaks = np.flatnonzero((np.diff(order) != 1) | (np.diff(part) != 0)) + 1
+        if breaks.size > _SLICED_RUNS:
+            return ContactPoints(n_configurations, **{name: np.concatenate([getattr(p, name) for p in parts])[order]
+                                                      for name in fields})
+        merged = {name: np.empty((order.size,) + getattr(parts[0], name).shape[1:], dtype=getattr(parts[0], name).dtype)
+                  for name in fields}
+        for start, end in zip(np.concatenate([[0], breaks]), np.concatenate([breaks, [order.size]])):
+            source, row = parts[part[start]], order[start] - offsets[part[start]]
+            for name in fields:
+                merged[name][start:end] = getattr(source, name)[row:row + end - start]
+        return ContactPoints(n_configurations, **merged)
+
+
+#: the most runs ContactPoints.concatenate copies as slices (about 1 us each per field, against
+#: a gather of every row: 25 ms for NN's 1.2e5 points at 1/20)
+_SLICED_RUNS = 1000
 
 
 class ContactBackend:

@@ -213,19 +213,21 @@ class NeuralNetwork(ContactBackend):
                                  pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        *fields, fallback = nn_polish.blocks(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,
-                                             config.size)
-        points = ContactPoints(config.size, *fields)
-        if fallback.size == 0:
-            return points
-        gz = None if config.vertical_position is None else config.vertical_position[fallback]
-        side = "left" if config.side > 0 else "right"
-        exact = backend_for("DIFF", self.pair).find(config.lateral_displacement[fallback], config.yaw[fallback],
-                                                    config.roll[fallback], gz, side)
-        exact.config = fallback[exact.config]
-        exact.n_configurations = config.size
-        exact.fallback[:] = True
-        return ContactPoints.concatenate([points, exact], config.size)
+        # each block's points and the DIFF fall-backs' are joined in one copy
+        results = nn_polish.block_results(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,
+                                          config.size)
+        parts = [ContactPoints(config.size, *fields) for *fields, _ in results]
+        fallback = np.concatenate([result[-1] for result in results])
+        if fallback.size:
+            gz = None if config.vertical_position is None else config.vertical_position[fallback]
+            side = "left" if config.side > 0 else "right"
+            exact = backend_for("DIFF", self.pair).find(config.lateral_displacement[fallback], config.yaw[fallback],
+                                                        config.roll[fallback], gz, side)
+            exact.config = fallback[exact.config]
+            exact.n_configurations = config.size
+            exact.fallback[:] = True
+            parts.append(exact)
+        return ContactPoints.concatenate(parts, config.size)
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where NN falls

@@ -254,14 +254,18 @@ def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, 
     return seed_index, seed_y, np.nonzero(unusable)[0] + first
 
 
-def blocks(kernel, inputs: tuple, arguments: tuple, n: int) -> tuple:
+def block_results(kernel, inputs: tuple, arguments: tuple, n: int) -> list:
     """``kernel(first, last, *inputs, *arguments)`` (a kernel of this module's kind, returning
     arrays) of the configurations first..last-1 of n, over the blocks of diff.in_blocks (shared
-    by threads), each result joined over the blocks: the NN and TABLE backends' calls."""
-    parts = in_blocks(lambda chunk: kernel(chunk.start, chunk.stop, *inputs, *arguments), n)
-    if len(parts) == 1:
-        return parts[0]
-    return tuple(np.concatenate(arrays) for arrays in zip(*parts)) if parts else kernel(0, 0, *inputs, *arguments)
+    by threads): each block's results, in order (one block at least)."""
+    return in_blocks(lambda chunk: kernel(chunk.start, chunk.stop, *inputs, *arguments), n) or [
+        kernel(0, 0, *inputs, *arguments)]
+
+
+def blocks(kernel, inputs: tuple, arguments: tuple, n: int) -> tuple:
+    """:func:`block_results` joined over the blocks."""
+    parts = block_results(kernel, inputs, arguments, n)
+    return parts[0] if len(parts) == 1 else tuple(np.concatenate(arrays) for arrays in zip(*parts))
 
 
 def inputs(config) -> tuple:

@@ -244,14 +244,16 @@ class Table(ContactBackend):
 
     # ------------------------------------------------------------------ lookup
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        *fields, transition, outside = nn_polish.blocks(find_points, nn_polish.inputs(config), self.kernel_arguments,
-                                                        config.size)
+        # each block's points and DIFF's are joined in one copy
+        results = nn_polish.block_results(find_points, nn_polish.inputs(config), self.kernel_arguments, config.size)
+        parts = [ContactPoints(config.size, *fields) for *fields, _, _ in results]
+        transition = np.concatenate([result[-2] for result in results])
+        outside = np.concatenate([result[-1] for result in results])
         self._count(config.size, transition, outside)
-        parts = [ContactPoints(config.size, *fields)] if fields[0].size or not (transition.size or outside.size) else []
         for subset, marked in ((transition, False), (outside, True)):
             if subset.size:
                 parts.append(self._by_diff(config, subset, marked))
-        return parts[0] if len(parts) == 1 else ContactPoints.concatenate(parts, config.size)
+        return ContactPoints.concatenate(parts, config.size)
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where the table
