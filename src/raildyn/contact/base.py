@@ -158,7 +158,7 @@ class ContactPoints:
         order is a stable sort of the configurations. Where few runs of rows come from one set in
         its own order (NN's blocks with a few DIFF fall-backs), each run is copied as a slice;
         otherwise (TABLE's transition cells) every row is gathered."""
-        if len(parts) == 1:
+        if len(parts) == 1 or sum(p.size for p in parts) == 0:
             return parts[0]
         fields = ["config", "wheel", "rail", "penetration", "contact_angle", "rolling_radius", "normal",
                   "wheel_curvature", "rail_curvature", "fallback"]

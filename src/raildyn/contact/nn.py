@@ -14,8 +14,9 @@ symmetries of :mod:`~raildyn.contact.training_data`):
    (:func:`~raildyn.contact.nn_polish.polish`: of the starts, the one ending with the smallest
    gradient wins); otherwise the network's point stays the answer;
 4. the rail points, penetrations (eqs 50-54), contact angles and curvatures from the profiles at
-   those points, as for DIFF (:func:`~raildyn.contact.point_geometry.contact_points`, as
-   :func:`~raildyn.contact.base.points_from_minima`).
+   those points, as for DIFF (:func:`~raildyn.contact.point_geometry.assemble_points`, as
+   :func:`~raildyn.contact.base.points_from_minima`); the vertical gaps come from the polish's
+   last evaluation of each point, which read the same tables.
 
 All four steps, the symmetry mapping and the range check run compiled (numba), one
 configuration at a time, in one call (:func:`~raildyn.contact.nn_polish.find_points`; large
