@@ -182,7 +182,7 @@ class TransitionClassifier:
 _TRANSITIONS, _LINES = 0.0, 1.0
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def count_at(packed, alpha, beta, gy):
     """k of one configuration (alpha, beta, gy) [rad, rad, m] by the classifier packed in
     ``packed`` (either kind; the classes' docstrings have the rules)."""

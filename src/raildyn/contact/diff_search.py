@@ -372,7 +372,7 @@ def _grow(index, rows):
     return new_index, new_rows
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, error_model="numpy")
 def rotation_entries(R, rot):
     """[R2]'s entries r11..r33 (row by row) of one rotation (3, 3) into rot[:9], and A1 = r21 r32,
     C1 = r22 r33 - r23 r32 (eqs 44-45) into rot[9], rot[10]: the helpers' ``rot``."""

@@ -228,7 +228,7 @@ def _polynomial(x, table):
     return f, df, ddf, (int(packed[c + 6]) >> kind) & 1 != 0
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def table_point(x, table):
     """(f, f', f'', flagged) of a table at one point x (NaN outside) by its polynomial, for
     compiled callers (``table``: :meth:`HermiteTable.kernel_arrays`); ``flagged`` where the cell
