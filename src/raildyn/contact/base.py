@@ -38,6 +38,9 @@ from .point_geometry import vertical_gaps as compiled_vertical_gaps
 SIDES = {"left": 1.0, "right": -1.0}
 #: the types of a single configuration's inputs that make_configuration takes without broadcasting
 _SCALARS = (float, int, np.float64)
+#: the most runs ContactPoints.concatenate copies as slices (about 1 us each per field, against
+#: a gather of every row: 25 ms for NN's 1.2e5 points at 1/20)
+_SLICED_RUNS = 1000
 #: [rad] largest |yaw| and |roll| a search accepts: ten times the paper's Table 1 range (pi/180),
 #: far beyond derailment. Beyond 90 deg the left wheel would stand over the right rail.
 MAX_ANGLE = 0.2
@@ -176,11 +179,6 @@ class ContactPoints:
             for name in fields:
                 merged[name][start:end] = getattr(source, name)[row:row + end - start]
         return ContactPoints(n_configurations, **merged)
-
-
-#: the most runs ContactPoints.concatenate copies as slices (about 1 us each per field, against
-#: a gather of every row: 25 ms for NN's 1.2e5 points at 1/20)
-_SLICED_RUNS = 1000
 
 
 class ContactBackend:

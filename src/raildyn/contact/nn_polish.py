@@ -80,10 +80,10 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
     smaller and it lies within ``max_step`` of the network point. ``wheel``, ``rail``: the tables'
     kernel arrays. Also returns the :func:`_point_values` at the network point and at the
     returned point (from the evaluations made there)."""
-    rot, offsets, wheel, rail = borrowed(rot), borrowed(offsets), borrowed(wheel), borrowed(rail)
+    rot, offsets, wheel, rail = borrowed((rot, offsets, wheel, rail))
     best_x, best_y = x, y
-    start = best = np.inf
     minimum, gradient, dx, dy, current = _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step)
+    start = best = gradient                                     # at the network's own point
     start_values = best_values = current
     for n in range(offsets.size):
         if n > 0 and not (best >= start and np.isfinite(start)):
@@ -92,8 +92,6 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
         for step in range(steps + 1):
             if n > 0 or step > 0:
                 minimum, gradient, dx, dy, current = _gradient_step(rot, gy, x1, y1, wheel, rail, r0, max_step)
-            else:
-                start = best = gradient                         # at the network's own point
             if step < steps:
                 if dx * dx + dy * dy <= STEP_TOLERANCE * STEP_TOLERANCE:
                     break                                       # converged (or no step): the rest would stay

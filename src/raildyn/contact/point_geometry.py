@@ -46,10 +46,8 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
     meridian -r''/(1 + r'^2)^1.5) and the rail's (k, 2) (0, -b''/(1 + b'^2)^1.5) with the window
     means of r'' and b'' (``wheel_slope``, ``rail_slope``: the tables' arrays for those, their
     kernel_arrays("mean")), convex towards the other body positive [1/m]."""
-    wheel_y, rail_y, r_given, dr_given, b_given, db_given = (borrowed(wheel_y), borrowed(rail_y), borrowed(r_given),
-                                                             borrowed(dr_given), borrowed(b_given), borrowed(db_given))
-    wheel, wheel_slope, rail, rail_slope = (borrowed(wheel), borrowed(wheel_slope), borrowed(rail),
-                                            borrowed(rail_slope))
+    wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope = borrowed(
+        (wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope))
     k = wheel_y.size
     r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k)
     normal, wheel_curvature, rail_curvature = np.zeros((k, 3)), np.empty((k, 2)), np.zeros((k, 2))
@@ -77,7 +75,7 @@ def vertical_gaps(R, gy, x_w, y_w, wheel, rail, r0):
     (k,) [m], Gz = 0: the wheel point p_w (k, 3) of eq (9), the rail point's (x_r, y_r) (k, 2)
     below it (eq 35), the vertical gap p_v = D (k,) of eq (52) and r, r', b, b' (k,) there (NaN
     off the profiles)."""
-    R, gy, x_w, y_w, wheel, rail = borrowed(R), borrowed(gy), borrowed(x_w), borrowed(y_w), borrowed(wheel), borrowed(rail)
+    R, gy, x_w, y_w, wheel, rail = borrowed((R, gy, x_w, y_w, wheel, rail))
     k = x_w.size
     p_w, rail_xy = np.empty((k, 3)), np.empty((k, 2))
     gap, r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k), np.empty(k)
@@ -143,8 +141,7 @@ def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, s
     points' (x_r, y_r) (m, 2), the vertical gaps p_v = D with Gz = 0 (m,) and r, r', b, b' (m,)
     there (:func:`vertical_gaps`) of configurations ``index`` (m,) (increasing); the other
     arguments as there."""
-    index, p_w, rail_xy, gap, db, gz, unusable = (borrowed(index), borrowed(p_w), borrowed(rail_xy), borrowed(gap),
-                                                  borrowed(db), borrowed(gz), borrowed(unusable))
+    index, p_w, rail_xy, gap, db, gz, unusable = borrowed((index, p_w, rail_xy, gap, db, gz, unusable))
     m = index.size
     chosen = np.empty(m, dtype=np.int64)
     penetration = np.empty(m)
