@@ -15,9 +15,10 @@ inside the section and carried to the join by a third-order Taylor step (f''' fr
 profiles' sections do not meet exactly (UIC60's arcs leave 84 nm steps in w), so an exact
 function that inverts a coordinate change (the rail's b(y_r)) is meaningless within a few nm
 of a join. Runs of cells whose polynomial misses f' (below) are laid out again as sections of
-cells 8 times narrower (the rail's gauge corner, where |b'| rises to 40, and its field-side
-end). Cells where a polynomial still misses the exact function at the cell's quarter points by
-more than 1e-12 m in f, 1e-9 (1 + |f'|) in f' or 1e-4 (1 + |f''|) in f'' -- where the profile
+cells 8 times narrower, and what still misses 8 times narrower again (625, then 78 nm: the
+rail's gauge corner, where |b'| rises to 40 at 1/40 and to 210 at 1/20, and its field-side end).
+Cells where a polynomial still misses the exact function at the cell's quarter points by
+more than 1e-12 m in f, 1e-9 (1 + |f'|) in f' or 1e-3 (1 + |f''|) in f'' -- where the profile
 turns steeply, e.g. into a flank or to a vertical flange back -- are evaluated by the exact
 function instead, so speed is not bought with accuracy.
 """
