@@ -312,6 +312,18 @@ def points_from_minima(pair: WheelRailPair, config: Configuration, index, x_w, y
     return points_from_gaps(pair, config, index, p_w, rail_xy, p_v, (r, dr, b, db))
 
 
+def diff_points(pair: WheelRailPair, config: Configuration, subset, marked: bool) -> ContactPoints:
+    """DIFF's points of the configurations ``subset`` (an index array: those a method hands to
+    DIFF), numbered as in ``config`` and marked ``fallback`` if ``marked``."""
+    gz = None if config.vertical_position is None else config.vertical_position[subset]
+    part = Configuration(config.lateral_displacement[subset], config.yaw[subset], config.roll[subset], gz, config.side)
+    points = backend_for("DIFF", pair).find_configurations(part)
+    points.config = subset[points.config]
+    points.n_configurations = config.size
+    points.fallback[:] = marked
+    return points
+
+
 def with_diff_seeds(pair: WheelRailPair, config: Configuration, index, y_w, *subsets):
     """Region seeds (configuration indices, y_w [m]) joined by DIFF's seeds of the configurations
     ``subsets`` (index arrays: those a method hands to DIFF), ordered by configuration and y_w."""

@@ -53,7 +53,7 @@ import numpy as np
 
 from ..errors import OptionError
 from . import nn_polish
-from .base import Configuration, ContactBackend, ContactPoints, backend_for, register, with_diff_seeds
+from .base import Configuration, ContactBackend, ContactPoints, diff_points, register, with_diff_seeds
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
 from .network import Layout, evaluate_packed, pack
@@ -220,14 +220,7 @@ class NeuralNetwork(ContactBackend):
         parts = [ContactPoints(config.size, *fields) for *fields, _ in results]
         fallback = np.concatenate([result[-1] for result in results])
         if fallback.size:
-            gz = None if config.vertical_position is None else config.vertical_position[fallback]
-            side = "left" if config.side > 0 else "right"
-            exact = backend_for("DIFF", self.pair).find(config.lateral_displacement[fallback], config.yaw[fallback],
-                                                        config.roll[fallback], gz, side)
-            exact.config = fallback[exact.config]
-            exact.n_configurations = config.size
-            exact.fallback[:] = True
-            parts.append(exact)
+            parts.append(diff_points(self.pair, config, fallback, True))
         return ContactPoints.concatenate(parts, config.size)
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:

@@ -57,7 +57,8 @@ from numba import njit
 
 from ..borrow import borrowed
 from . import nn_polish, point_geometry
-from .base import Configuration, ContactBackend, ContactPoints, backend_for, register, vertical_gaps, with_diff_seeds
+from .base import (Configuration, ContactBackend, ContactPoints, backend_for, diff_points, register, vertical_gaps,
+                   with_diff_seeds)
 from .cache import cached_arrays
 from .diff import chunks
 from .grid import check_lengths
@@ -252,7 +253,7 @@ class Table(ContactBackend):
         self._count(config.size, transition, outside)
         for subset, marked in ((transition, False), (outside, True)):
             if subset.size:
-                parts.append(self._by_diff(config, subset, marked))
+                parts.append(diff_points(self.pair, config, subset, marked))
         return ContactPoints.concatenate(parts, config.size)
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
@@ -269,17 +270,6 @@ class Table(ContactBackend):
         self.interpolated_configurations += n - transition.size - outside.size
         self.exact_configurations += transition.size
         self.fallback_configurations += outside.size
-
-    def _by_diff(self, config: Configuration, subset, marked: bool) -> ContactPoints:
-        """DIFF's points of configurations ``subset``, numbered as in ``config``."""
-        gz = None if config.vertical_position is None else config.vertical_position[subset]
-        part = Configuration(config.lateral_displacement[subset], config.yaw[subset], config.roll[subset], gz,
-                             config.side)
-        points = self.diff._find_impl(part)
-        points.config = subset[points.config]
-        points.n_configurations = config.size
-        points.fallback[:] = marked
-        return points
 
 
 # ----------------------------------------------------------------------------- compiled
