@@ -442,28 +442,47 @@ def new_folder(folder: str | Path) -> Path:
 
 class TextProgress:
     """A progress bar on stderr, ``label [#####     ]  42.0 %  t = 8.0 s  elapsed 0:12  left 0:16``;
-    call it with the fraction done, :meth:`close` ends the line."""
+    call it with the fraction done, :meth:`close` ends the line. On a terminal (``interactive``,
+    by default whether the stream is one) the line is rewritten at each 0.1 %; into a log file a
+    line is added at each 10 % instead. The time left is extrapolated from the rate since the
+    first call (the run's first step), so the set-up before it (static equilibrium, and on the
+    first run after an install the compilation of the kernels, about a minute) does not count."""
 
-    def __init__(self, label: str = "run", duration: float | None = None, stream=None, width: int = 30):
+    #: per mille between the lines written into a log file
+    LOG_EVERY = 100
+
+    def __init__(self, label: str = "run", duration: float | None = None, stream=None, width: int = 30,
+                 interactive: bool | None = None):
         self.label, self.duration, self.width = label, duration, width
         self.stream = stream if stream is not None else sys.stderr
+        if interactive is None:
+            interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.interactive = interactive
         self.started = time.perf_counter()
+        self._first = None            # (time, fraction) of the first call
         self._last = -1
         self._open = False
 
     def __call__(self, fraction: float) -> None:
-        permille = int(1000 * min(max(fraction, 0.0), 1.0))
-        if permille == self._last:
+        fraction = min(max(fraction, 0.0), 1.0)
+        now = time.perf_counter()
+        if self._first is None:
+            self._first = (now, fraction)
+        permille = int(1000 * fraction)
+        step = 1 if self.interactive else self.LOG_EVERY
+        if permille // step == self._last // step:
             return
         self._last = permille
-        elapsed = time.perf_counter() - self.started
-        left = elapsed * (1000 - permille) / permille if permille else float("nan")
+        elapsed = now - self.started
+        since, done = now - self._first[0], fraction - self._first[1]
+        left = since * (1.0 - fraction) / done if done > 0.0 else float("nan")
         bar = "#" * (self.width * permille // 1000)
         t = f"  t = {fraction * self.duration:.2f} s" if self.duration else ""
-        self.stream.write(f"\r{self.label} [{bar:<{self.width}}] {permille / 10:5.1f} %{t}  "
-                          f"elapsed {_clock(elapsed)}  left {_clock(left)} ")
+        line = (f"{self.label} [{bar:<{self.width}}] {permille / 10:5.1f} %{t}  "
+                f"elapsed {_clock(elapsed)}  left {_clock(left)} ")
+        self.stream.write(f"\r{line}" if self.interactive else f"{line.rstrip()}\n")
         self.stream.flush()
-        self._open = True
+        self._open = self.interactive
 
     def close(self) -> None:
         if self._open:

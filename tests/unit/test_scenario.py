@@ -297,9 +297,9 @@ def test_a_run_without_out_goes_to_a_new_numbered_folder(tmp_path, monkeypatch):
     assert (tmp_path / "results" / "tiny_2" / "results.csv").is_file()
 
 
-def test_text_progress_writes_one_updating_line():
+def test_text_progress_writes_one_updating_line_on_a_terminal():
     stream = io.StringIO()
-    bar = TextProgress("tiny", duration=2.0, stream=stream, width=10)
+    bar = TextProgress("tiny", duration=2.0, stream=stream, width=10, interactive=True)
     bar(0.5)
     bar(0.5)  # unchanged: nothing written
     bar(1.0)
@@ -307,6 +307,29 @@ def test_text_progress_writes_one_updating_line():
     text = stream.getvalue()
     assert text.count("\r") == 2 and text.endswith("\n")
     assert "tiny [#####     ]  50.0 %  t = 1.00 s" in text and "[##########] 100.0 %" in text
+
+
+def test_text_progress_adds_a_line_at_each_tenth_into_a_log_file():
+    stream = io.StringIO()            # not a terminal
+    bar = TextProgress("tiny", duration=2.0, stream=stream, width=10)
+    for permille in range(1001):
+        bar(permille / 1000)
+    bar.close()
+    lines = stream.getvalue().splitlines()
+    assert "\r" not in stream.getvalue() and len(lines) == 11
+    assert [line.split("]")[1].split("%")[0].strip() for line in lines] == [f"{10.0 * n:.1f}" for n in range(11)]
+
+
+def test_text_progress_time_left_counts_from_the_first_step(monkeypatch):
+    clock = iter([0.0, 100.0, 110.0])   # created; first step after 100 s of set-up; half done 10 s later
+    monkeypatch.setattr("raildyn.scenario.time.perf_counter", lambda: next(clock))
+    stream = io.StringIO()
+    bar = TextProgress("tiny", stream=stream, interactive=True)
+    bar(0.0)
+    bar(0.5)
+    first, second = stream.getvalue().split("\r")[1:]
+    assert "elapsed 1:40  left -:--" in first
+    assert "elapsed 1:50  left 0:10" in second     # 10 s for the first half: 10 s for the second
 
 
 def test_compare_results_gives_rms_differences_against_the_first_run():
