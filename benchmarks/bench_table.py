@@ -77,7 +77,7 @@ def main() -> None:
     gz = pressed(diff, gy, yaw, roll, seed=2)
     batched = best_time(lambda: table.find(gy, yaw, roll, gz), 3) / gy.size
     print(f"batched over {gy.size} dynamics-like configurations: {batched * 1e6:.2f} us/configuration")
-    inside = table_minima(0, gy.size, gy, yaw, roll, 1.0, table.kernel_arguments[0])[3] == 0   # interpolated
+    inside = table_minima(0, gy.size, gy, yaw, roll, 1.0, *table.kernel_arguments[:2])[3] == 0   # interpolated
     g, a, b, z = gy[inside], yaw[inside], roll[inside], gz[inside]
     batched_interpolated = best_time(lambda: table.find(g, a, b, z), 3) / g.size
     print(f"  of which the {g.size} in interpolated cells alone: {batched_interpolated * 1e6:.2f} us/configuration")

@@ -256,22 +256,20 @@ def minima(R, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, w
     max |r'|) between its ends; the joins: ``wheel_joins`` the wheel's (left side's y_w) and
     ``rail_joins`` the rail's (left side's y_r); ``offsets`` the join windows' samples [m];
     ``wheel``, ``rail`` the tables' kernel arrays, ``rail_slope`` the rail's for b' alone; r0 the
-    nominal radius."""
+    nominal radius (these are Diff.search_arguments)."""
     k = R.shape[0]
     index = np.empty(16 * k + 16, dtype=np.int64)
     rows = np.empty((index.size, len(FIELDS)))
     count = 0
     F = np.empty(grid.size)
     rot = np.empty(11)
+    everywhere = np.empty(0)
     for c in range(k):
         rotation_entries(R[c], rot)
-        found, flagged = _configuration(False, rot, gy[c], side, grid, r_grid, dr_grid, bounds, rail_domain,
-                                        grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
-        if flagged:
-            found, _ = _configuration(True, rot, gy[c], side, grid, r_grid, dr_grid, bounds, rail_domain,
-                                      grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+        found = configuration_minima(rot, gy[c], side, everywhere, 0.0, grid, r_grid, dr_grid, bounds, rail_domain,
+                                     grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
         while count + found.shape[0] > index.size:
-            index, rows = _grow(index, rows)
+            index, rows = grow(index, rows)
         index[count:count + found.shape[0]] = c
         rows[count:count + found.shape[0]] = found
         count += found.shape[0]
@@ -279,21 +277,51 @@ def minima(R, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, w
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _configuration(exact, rot, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, wheel_joins,
-                   rail_joins, offsets, wheel, r0, rail, rail_slope, F):
+def configuration_minima(rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain, grid_step,
+                         wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F):
+    """The valid minima's rows of FIELDS (m, 11) by y_w of one configuration (rotation entries
+    ``rot``, shift gy [m]): steps 1-5 of the module docstring with the tables' polynomials, and
+    again with their exact fallback where a table flagged a point. With grid coordinates ``near``
+    [m] (increasing; side y_w: the left wheel's y_w), the grid is searched only within ``reach``
+    [m] of them (the TABLE backend's transition cells, near their corners' minima); empty: the
+    whole window. The other arguments as :func:`minima`'s; ``F`` is room for the grid values."""
+    found, flagged = _configuration(False, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain,
+                                    grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+    if flagged:
+        found, _ = _configuration(True, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain,
+                                  grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+    return found
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _configuration(exact, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain, grid_step,
+                   wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F):
     """Steps 1-5 of the module docstring for one configuration (rotation entries ``rot``, shift
-    gy), the tables read with their ``exact`` fallback or without: its minima's rows of FIELDS
+    gy), the grid restricted to within ``reach`` of ``near`` if given (:func:`configuration_minima`),
+    the tables read with their ``exact`` fallback or without: its minima's rows of FIELDS
     (m, 11) by y_w, and whether a table flagged a point (``F`` is room for the grid values)."""
-    (rot, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail, rail_slope,
-     F) = borrowed((rot, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail,
-                    rail_slope, F))
+    (rot, near, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail, rail_slope,
+     F) = borrowed((rot, near, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel,
+                    rail, rail_slope, F))
     y = side * grid
     j0, j1 = _window(rot, gy, side, grid, bounds, rail_domain, grid_step)
     flagged = False
     # the grid's values only place the brackets (each is refined, and checked, with the exact
     # fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40, misses by 2e-5 of b')
-    for j in range(j0, j1):
-        F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
+    if near.size == 0:
+        for j in range(j0, j1):
+            F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
+    else:
+        # the nodes within reach of a near point (F is NaN at the others: no bracket there)
+        F[j0:j1] = np.nan
+        h = grid[1] - grid[0]
+        done = j0
+        for centre in near:
+            lo = max(int(np.ceil((centre - reach - grid[0]) / h)), done)
+            hi = min(int(np.floor((centre + reach - grid[0]) / h)) + 1, j1)
+            for j in range(lo, hi):
+                F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
+            done = max(done, hi)
     brackets = []
     for j in range(j0, j1 - 1):
         if np.sign(F[j]) * np.sign(F[j + 1]) < 0.0:
@@ -364,7 +392,7 @@ def _unique(found):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _grow(index, rows):
+def grow(index, rows):
     """The output arrays with twice the room."""
     n = index.size
     new_index, new_rows = np.empty(2 * n, dtype=np.int64), np.empty((2 * n, rows.shape[1]))

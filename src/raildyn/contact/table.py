@@ -25,16 +25,20 @@ of each line depends on that line's nodes only, so the interpolated points are c
 the faces of adjacent interpolated cells.
 
 Cells whose corners disagree on the number of minima (a minimum appears or vanishes inside: the
-tread/flange transitions) are computed by DIFF itself -- exact, so nothing is marked, but counted
-in :attr:`Table.exact_configurations`. So are the cells whose interpolant misses DIFF at the
-cell's centre (checked while building: by more than 0.05 mm in x_w or y_w, or 0.05 um in the
-vertical gap): there the contact jumps inside the cell (tread to flange root with the same number
-of minima at the corners) or sweeps across the flange root faster than the grid resolves. The
-second minimum of a two-point contact is never a far-away ghost here (all are within 0.3 mm of
-the deepest on S1002/UIC60), so these cells cannot be avoided by dropping minima that cannot touch.
-Outside the table's range the configuration is computed by DIFF too and its points are marked
-``fallback=True``; nothing is extrapolated. (A configuration whose interpolated point fell off the
-profiles would also be handed to DIFF, unmarked; none of the 1e5 Table 9 configurations does.)
+tread/flange transitions) are answered by DIFF's own search, inside the same compiled loop, on the
+part of DIFF's grid within _LOCAL_REACH (5 mm) of the cell's corners' minima
+(diff_search.configuration_minima; no minimum inside such a cell was found farther than 3.1 mm
+from those): DIFF's minima, bit for bit, at about half DIFF's cost (a quarter of its grid) and
+without a second call; counted in :attr:`Table.exact_configurations`.
+So are the cells whose interpolant misses DIFF at the cell's centre (checked while building: by
+more than 0.05 mm in x_w or y_w, or 0.05 um in the vertical gap): there the contact jumps inside
+the cell (tread to flange root with the same number of minima at the corners) or sweeps across
+the flange root faster than the grid resolves. The second minimum of a two-point contact is never
+a far-away ghost here (all are within 0.3 mm of the deepest on S1002/UIC60), so these cells cannot
+be avoided by dropping minima that cannot touch. Outside the table's range the configuration is
+computed by DIFF and its points are marked ``fallback=True``; nothing is extrapolated. (A
+configuration whose interpolated point fell off the profiles would also be handed to DIFF,
+unmarked; none of the 1e5 Table 9 configurations does.)
 
 Options (SI): the table covers |Gy| <= ``lateral_range`` (13 mm) with step ``lateral_step``
 (0.1 mm), |alpha| <= ``yaw_range`` (0.012 rad) with step ``yaw_step`` (1 mrad) and
@@ -61,8 +65,10 @@ from .base import (Configuration, ContactBackend, ContactPoints, backend_for, di
                    with_diff_seeds)
 from .cache import cached_arrays
 from .diff import chunks
+from .diff_search import configuration_minima, grow, rotation_entries
 from .grid import check_lengths
 from .pair import CURVATURE_WINDOW
+from ..rotation import rz_rx_into
 
 #: bump when the layout of the cached table changes
 _TABLE_FORMAT = 1
@@ -76,6 +82,12 @@ _CELL_TOLERANCE = 0.05e-3
 _GAP_TOLERANCE = 0.05e-6
 #: [m] or [rad] slack on the table's ranges against the round-off of a node's own coordinate
 _EDGE = 1e-12
+#: [m] in a transition cell DIFF's grid is searched within this of the corners' minima (a minimum
+#: farther from all of them would be missed): of the 149,000 minima of 83,000 configurations in
+#: such cells (Table 9 and dynamics-like samples, both sides, 1/40 and 1/20) the farthest lies
+#: 3.1 mm from its nearest corner minimum, 99.9 % within 2.5 mm; with this reach TABLE found
+#: exactly DIFF's minima in all of them
+_LOCAL_REACH = 5e-3
 
 
 @njit(cache=True, nogil=True)
@@ -147,7 +159,7 @@ class Table(ContactBackend):
         data = cached_arrays(pair, "table", parameters, self._build)
         self._prepare(data["count"], data["minima"], data["cell_ok"])
         #: the kernels' arguments after the configurations' (:func:`find_points`)
-        self.kernel_arguments = (self._packed, pair.wheel_table.kernel_arrays(),
+        self.kernel_arguments = (self._packed, self.diff.search_arguments, pair.wheel_table.kernel_arrays(),
                                  pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
                                  pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW,
                                  pair.wheel_domain, pair.rail_domain)
@@ -247,11 +259,11 @@ class Table(ContactBackend):
     def _find_impl(self, config: Configuration) -> ContactPoints:
         # each block's points and DIFF's are joined in one copy
         results = nn_polish.block_results(find_points, nn_polish.inputs(config), self.kernel_arguments, config.size)
-        parts = [ContactPoints(config.size, *fields) for *fields, _, _ in results]
-        transition = np.concatenate([result[-2] for result in results])
-        outside = np.concatenate([result[-1] for result in results])
-        self._count(config.size, transition, outside)
-        for subset, marked in ((transition, False), (outside, True)):
+        parts = [ContactPoints(config.size, *fields) for *fields, _, _, _ in results]
+        off_profiles = np.concatenate([result[-3] for result in results])
+        outside = np.concatenate([result[-2] for result in results])
+        self._count(config.size, sum(result[-1].size for result in results), off_profiles, outside)
+        for subset, marked in ((off_profiles, False), (outside, True)):
             if subset.size:
                 parts.append(diff_points(self.pair, config, subset, marked))
         return ContactPoints.concatenate(parts, config.size)
@@ -261,14 +273,15 @@ class Table(ContactBackend):
         hands a configuration to it, without assembling their contact points."""
         self.calls += 1
         self.configurations += config.size
-        index, y_w, transition, outside = nn_polish.blocks(find_seeds, nn_polish.inputs(config), self.kernel_arguments,
-                                                           config.size)
-        self._count(config.size, transition, outside)
-        return with_diff_seeds(self.pair, config, index, y_w, transition, outside)
+        index, y_w, off_profiles, outside, transition = nn_polish.blocks(find_seeds, nn_polish.inputs(config),
+                                                                         self.kernel_arguments, config.size)
+        self._count(config.size, transition.size, off_profiles, outside)
+        return with_diff_seeds(self.pair, config, index, y_w, off_profiles, outside)
 
-    def _count(self, n: int, transition: np.ndarray, outside: np.ndarray) -> None:
-        self.interpolated_configurations += n - transition.size - outside.size
-        self.exact_configurations += transition.size
+    def _count(self, n: int, transition: int, off_profiles: np.ndarray, outside: np.ndarray) -> None:
+        exact = transition + off_profiles.size
+        self.interpolated_configurations += n - exact - outside.size
+        self.exact_configurations += exact
         self.fallback_configurations += outside.size
 
 
@@ -328,21 +341,44 @@ def interpolated_minima(table, i, t, j, p, k, q):
     return values.reshape((i.size, width, 2)), count
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _corner_minima(table, i, j, k, near):
+    """The stored y_w [m] of the minima at the 8 corner nodes of cell (i, j, k) of the packed
+    ``table`` into ``near`` (room for 8 width), increasing; returns how many."""
+    size_gy, size_yaw, size_roll, width = int(table[2]), int(table[5]), int(table[8]), int(table[9])
+    counts = _HEADER
+    minima = (counts + size_gy * size_yaw * size_roll + (size_gy - 1) * (size_yaw - 1) * (size_roll - 1)
+              + (size_gy - 1) * size_yaw * size_roll)
+    n = 0
+    for di in range(2):
+        for dj in range(2):
+            for dk in range(2):
+                node = ((i + di) * size_yaw + j + dj) * size_roll + k + dk
+                for s in range(int(table[counts + node])):
+                    near[n] = table[minima + node * 2 * width + 2 * s + 1]
+                    n += 1
+    near[:n].sort()
+    return n
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
-def table_minima(first, last, gy, yaw, roll, side, table):
-    """The interpolated minima of configurations first..last-1 (Gy, alpha, beta [m, rad, rad] of
-    the wheel ``side``) in the packed ``table``, mapped back from the stored half by the
-    symmetries of section 3.1.1: their configuration indices (m,) in increasing order and
-    (x_w, y_w) (m,) [m]; and per configuration (last - first,) 0 where interpolated, 1 in a cell
-    the table hands to DIFF, 2 outside the table."""
+def table_minima(first, last, gy, yaw, roll, side, table, search):
+    """The minima of configurations first..last-1 (Gy, alpha, beta [m, rad, rad] of the wheel
+    ``side``): interpolated in the packed ``table`` and mapped back from the stored half by the
+    symmetries of section 3.1.1, or in a transition cell DIFF's, searched within _LOCAL_REACH of
+    the cell's corners' minima (diff_search.configuration_minima; ``search``:
+    Diff.search_arguments). Returns their configuration indices (m,) in increasing order and
+    (x_w, y_w) (m,) [m]; and per configuration (last - first,) 0 where interpolated, 1 in a
+    transition cell, 2 outside the table (no minima: for DIFF)."""
     gy, yaw, roll, table = borrowed((gy, yaw, roll, table))
     width = int(table[9])
-    index = np.empty((last - first) * width, dtype=np.int64)
-    x, y = np.empty(index.size), np.empty(index.size)
+    index = np.empty((last - first) * width + 16, dtype=np.int64)
+    xy = np.empty((index.size, 2))
     handed = np.zeros(last - first, dtype=np.int8)
     size_yaw, size_roll = int(table[5]), int(table[8])
     uniform = _HEADER + int(table[2]) * size_yaw * size_roll
     out = np.empty(2 * width)
+    near, R, rot, F = np.empty(8 * width), np.empty((3, 3)), np.empty(11), np.empty(search[0].size)
     count = 0
     for c in range(first, last):
         on_gy, i, t = _locate(table, 0, side * gy[c])
@@ -353,37 +389,51 @@ def table_minima(first, last, gy, yaw, roll, side, table):
             continue
         if table[uniform + (i * (size_yaw - 1) + j) * (size_roll - 1) + k] == 0.0:
             handed[c - first] = 1
+            n = _corner_minima(table, i, j, k, near)
+            rz_rx_into(yaw[c], roll[c], R)                                  # eq (8)
+            rotation_entries(R, rot)
+            found = configuration_minima(rot, gy[c], side, near[:n], _LOCAL_REACH, *search, F)
+            while count + found.shape[0] > index.size:
+                index, xy = grow(index, xy)
+            for s in range(found.shape[0]):
+                index[count], xy[count, 0], xy[count, 1] = c, found[s, 0], found[s, 1]
+                count += 1
             continue
         m = _interpolate(table, i, t, j, p, k, q, out)
+        if count + m > index.size:
+            index, xy = grow(index, xy)
         sign_x = side * (-1.0 if yaw[c] < 0.0 else 1.0)
         for s in range(m):
-            index[count], x[count], y[count] = c, out[2 * s] * sign_x, out[2 * s + 1] * side
+            index[count], xy[count, 0], xy[count, 1] = c, out[2 * s] * sign_x, out[2 * s + 1] * side
             count += 1
-    return index[:count], x[:count], y[:count], handed
+    return index[:count], xy[:count, 0].copy(), xy[:count, 1].copy(), handed
 
 
 @njit(cache=True, nogil=True)
-def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, wheel, wheel_slope, rail, rail_slope, r0, window,
-                wheel_domain, rail_domain):
+def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
+                window, wheel_domain, rail_domain):
     """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
     ``has_gz``, Gz; nn_polish.inputs): :func:`table_minima`, then point_geometry.contact_points.
-    Returns the fields of ContactPoints, the configurations handed to DIFF inside the table (and
-    the rare ones with an interpolated point off the profiles) and those outside it."""
-    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table)
-    unusable = handed != 0
+    Returns the fields of ContactPoints, then the configurations for DIFF inside the table (the
+    rare ones with an interpolated point off the profiles) and outside it, and those in transition
+    cells (answered here)."""
+    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
+    unusable = handed == 2
     points = point_geometry.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
                                            wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
-    return points + (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first)
+    return points + (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
+                     np.nonzero(handed == 1)[0] + first)
 
 
 @njit(cache=True, nogil=True)
-def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, wheel, wheel_slope, rail, rail_slope, r0, window,
-               wheel_domain, rail_domain):
+def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
+               window, wheel_domain, rail_domain):
     """TABLE's region seeds (nn_polish.overlapping) of configurations with a vertical position,
     arguments as :func:`find_points`: the configurations and y_w [m] of the overlapping minima,
-    and the configurations handed to DIFF, as there."""
-    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table)
-    unusable = handed != 0
+    then the configurations for DIFF and those in transition cells, as there."""
+    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
+    unusable = handed == 2
     gap = point_geometry.gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)[2]
     seed_index, seed_y = nn_polish.overlapping(first, index, y, gap, gz, unusable)
-    return seed_index, seed_y, np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first
+    return (seed_index, seed_y, np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
+            np.nonzero(handed == 1)[0] + first)

@@ -210,3 +210,32 @@ def test_no_minimum_hides_inside_a_grid_cell(laying_angle):
     found, reference = default.find(gy, yaw, roll, gz), fine.find(gy, yaw, roll, gz)
     assert np.array_equal(found.counts(), reference.counts())
     assert np.max(np.abs(found.wheel - reference.wheel)) < 1e-9
+
+
+def test_a_search_near_given_points_finds_the_minima_within_reach_and_only_those():
+    """diff_search.configuration_minima restricted to the grid within ``reach`` of given points
+    (TABLE's transition cells): near each of the whole search's minima it finds that minimum,
+    bit for bit; far from all of them it finds none."""
+    from raildyn.contact.diff_search import configuration_minima, rotation_entries
+    from raildyn.rotation import rz_rx
+
+    pair = WheelRailPair(laying_angle=1 / 40)
+    search = get_backend("DIFF")(pair).search_arguments
+    grid = search[0]
+    F, rot = np.empty(grid.size), np.empty(11)
+    rng = np.random.default_rng(21)
+    two_points = 0
+    for gy, yaw, roll in zip(rng.uniform(-9e-3, 9e-3, 60), rng.uniform(-0.01, 0.01, 60), rng.uniform(-0.005, 0.005, 60)):
+        for side in (1.0, -1.0):
+            rotation_entries(rz_rx(yaw, roll), rot)
+            everything = configuration_minima(rot, gy, side, np.empty(0), 0.0, *search, F)
+            two_points += everything.shape[0] > 1
+            for row in everything:
+                near = configuration_minima(rot, gy, side, np.array([side * row[1] + 0.4e-3]), 1e-3, *search, F)
+                assert near.shape[0] >= 1 and np.any(np.all(near == row, axis=1))
+            # a point on the grid 4 mm beyond the minima's span, searched within 2 mm: nothing
+            span = side * everything[:, 1]
+            for far in (span.min() - 4e-3, span.max() + 4e-3):
+                if grid[0] < far < grid[-1]:
+                    assert configuration_minima(rot, gy, side, np.array([far]), 2e-3, *search, F).shape[0] == 0
+    assert two_points > 5

@@ -11,7 +11,7 @@ import pytest
 from raildyn import OptionError
 from raildyn.contact import WheelRailPair, backend_for
 from raildyn.contact.metrics import global_error, touching_height
-from raildyn.contact.table import Table, catmull_rom_weights, interpolated_minima
+from raildyn.contact.table import Table, catmull_rom_weights, interpolated_minima, table_minima
 
 MM = 1e-3
 SMALL = {"lateral_range": 8 * MM, "lateral_step": 0.1 * MM, "yaw_range": 0.004, "yaw_step": 0.001,
@@ -152,3 +152,23 @@ def test_bad_options_are_refused():
         Table(pair, gy_step=1e-4)
     with pytest.raises(OptionError, match=r"TABLE: -0.001 is not allowed in option 'yaw_step'; expected metres in \(0, 0.012\]"):
         Table(pair, yaw_step=-0.001)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_transition_cells_give_diffs_own_minima(setup, side):
+    """In the cells whose corners disagree on the number of minima, TABLE searches DIFF's grid
+    near the corners' minima: its contact points are DIFF's, to round-off."""
+    pair, table, diff = setup
+    gy, yaw, roll = sample(4000, seed=17)
+    handed = table_minima(0, gy.size, gy, yaw, roll, 1.0 if side == "left" else -1.0, *table.kernel_arguments[:2])[3]
+    chosen = handed == 1
+    assert chosen.sum() > 200
+    gy, yaw, roll = gy[chosen], yaw[chosen], roll[chosen]
+    gz = pressed_in(diff, gy, yaw, roll, seed=18, side=side)
+    before = table.exact_configurations
+    for vertical in (None, gz):
+        ref, got = diff.find(gy, yaw, roll, vertical, side=side), table.find(gy, yaw, roll, vertical, side=side)
+        assert np.array_equal(ref.counts(), got.counts())
+        assert np.max(np.abs(ref.wheel - got.wheel)) < 1e-12
+        assert np.max(np.abs(ref.penetration - got.penetration)) < 1e-12
+    assert table.exact_configurations - before == 2 * gy.size
