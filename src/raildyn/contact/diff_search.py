@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..profiles.table import table_point, table_point_exact
+from ..profiles.table import polynomial_point, table_point, table_point_exact
 from ..borrow import borrowed
 from .point_geometry import profile_at
 
@@ -80,8 +80,9 @@ def _slope_only(exact, rot, gy, y, r, dr, rail_slope):
         return np.nan, False
     g = rdr / Q
     Y = gy + rot[3] * x + rot[4] * y - rot[5] * Q                  # eq (35)
-    _, db, _, flagged = _profile(exact, rail_slope, Y)
-    return (rot[7] - rot[8] * g) - db * (rot[4] - rot[5] * g), flagged   # eq (47)
+    # the look-up inlined (the grid of F is DIFF's hottest loop; profiles/table.py)
+    _, db, _, flagged = table_point_exact(abs(Y), rail_slope) if exact else polynomial_point(abs(Y), rail_slope)
+    return (rot[7] - rot[8] * g) - np.sign(Y) * db * (rot[4] - rot[5] * g), flagged   # eq (47)
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -308,20 +309,20 @@ def _configuration(exact, rot, gy, side, near, reach, grid, r_grid, dr_grid, bou
     flagged = False
     # the grid's values only place the brackets (each is refined, and checked, with the exact
     # fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40, misses by 2e-5 of b')
-    if near.size == 0:
-        for j in range(j0, j1):
-            F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
-    else:
-        # the nodes within reach of a near point (F is NaN at the others: no bracket there)
+    # the whole window, or the nodes within reach of each near point (F NaN at the others: no
+    # bracket there)
+    if near.size > 0:
         F[j0:j1] = np.nan
-        h = grid[1] - grid[0]
-        done = j0
-        for centre in near:
-            lo = max(int(np.ceil((centre - reach - grid[0]) / h)), done)
-            hi = min(int(np.floor((centre + reach - grid[0]) / h)) + 1, j1)
-            for j in range(lo, hi):
-                F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
-            done = max(done, hi)
+    h = grid[1] - grid[0]
+    done = j0
+    for m in range(max(near.size, 1)):
+        lo, hi = j0, j1
+        if near.size > 0:
+            lo = max(int(np.ceil((near[m] - reach - grid[0]) / h)), done)
+            hi = min(int(np.floor((near[m] + reach - grid[0]) / h)) + 1, j1)
+        for j in range(lo, hi):
+            F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
+        done = max(done, hi)
     brackets = []
     for j in range(j0, j1 - 1):
         if np.sign(F[j]) * np.sign(F[j + 1]) < 0.0:

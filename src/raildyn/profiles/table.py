@@ -204,8 +204,10 @@ def _pack(lo, hi, joins, start, step, last, offset, flags, coefficients, key, en
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _polynomial(x, table):
-    """(f, f', f'', flagged) of a table's polynomials at one point x (NaN and False outside);
+def polynomial_point(x, table):
+    """(f, f', f'', flagged) of a table's polynomials at one point x (NaN and False outside),
+    inlined into its caller: :func:`table_point`'s body, which the hottest loop (DIFF's grid of F)
+    calls directly; elsewhere table_point is a call (each inlined copy adds compile time);
     ``table`` (packed array, kind) from :meth:`HermiteTable.kernel_arrays`; ``flagged`` where
     the cell hands that kind to the exact function."""
     packed, kind = table
@@ -235,14 +237,14 @@ def table_point(x, table):
     compiled callers (``table``: :meth:`HermiteTable.kernel_arrays`); ``flagged`` where the cell
     hands the point to the exact function: the caller then repeats its work with
     :func:`table_point_exact`, which has the same signature."""
-    return _polynomial(x, table)
+    return polynomial_point(x, table)
 
 
 @njit(cache=True)
 def table_point_exact(x, table):
     """(f, f', f'', False) of a table at one point x, by the exact function where the cell asks
     for it (a call into Python: for the rare repeats of :func:`table_point`'s flagged work)."""
-    f, df, ddf, flagged = _polynomial(x, table)
+    f, df, ddf, flagged = polynomial_point(x, table)
     if flagged:
         packed = table[0]
         if x == packed[0]:                        # the table's ends (where windows are cut): kept
@@ -270,7 +272,7 @@ def _table_kernel(x, even, table):
     exact = np.zeros(x.size, dtype=np.bool_)
     for i in range(x.size):
         u, sign = (abs(x[i]), np.sign(x[i])) if even else (x[i], 1.0)
-        f, df, ddf, flagged = _polynomial(u, table)
+        f, df, ddf, flagged = polynomial_point(u, table)
         exact[i] = flagged
         if kind == _ALL:
             out[0, i], out[1, i], out[2, i] = f, sign * df, ddf
