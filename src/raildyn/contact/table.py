@@ -289,6 +289,16 @@ class Table(ContactBackend):
 _HEADER = 10  # the packed array's header (Table._prepare)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _parts(table):
+    """Where the parts of the packed ``table`` (Table._prepare) start: the counts (nodes), the
+    interpolated cells' flags, the cubic segments' flags and the minima."""
+    size_gy, size_yaw, size_roll = int(table[2]), int(table[5]), int(table[8])
+    uniform = _HEADER + size_gy * size_yaw * size_roll
+    cubic = uniform + (size_gy - 1) * (size_yaw - 1) * (size_roll - 1)
+    return _HEADER, uniform, cubic, cubic + (size_gy - 1) * size_yaw * size_roll
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def _interpolate(table, i, t, j, p, k, q, out):
     """The interpolated (x_w, y_w) of the stored half (left wheel, alpha >= 0) of the packed
@@ -297,9 +307,7 @@ def _interpolate(table, i, t, j, p, k, q, out):
     Catmull-Rom cubic on the nodes i-1 .. i+2 where its segment is flagged cubic (else linear),
     then linear in alpha and beta. Returns the cell's number of minima."""
     size_gy, size_yaw, size_roll, width = int(table[2]), int(table[5]), int(table[8]), int(table[9])
-    counts = _HEADER
-    cubic = counts + size_gy * size_yaw * size_roll + (size_gy - 1) * (size_yaw - 1) * (size_roll - 1)
-    minima = cubic + (size_gy - 1) * size_yaw * size_roll
+    counts, _, cubic, minima = _parts(table)
     spline = catmull_rom_weights(t)
     for v in range(2 * width):
         out[v] = 0.0
@@ -345,10 +353,8 @@ def interpolated_minima(table, i, t, j, p, k, q):
 def _corner_minima(table, i, j, k, near):
     """The stored y_w [m] of the minima at the 8 corner nodes of cell (i, j, k) of the packed
     ``table`` into ``near`` (room for 8 width), increasing; returns how many."""
-    size_gy, size_yaw, size_roll, width = int(table[2]), int(table[5]), int(table[8]), int(table[9])
-    counts = _HEADER
-    minima = (counts + size_gy * size_yaw * size_roll + (size_gy - 1) * (size_yaw - 1) * (size_roll - 1)
-              + (size_gy - 1) * size_yaw * size_roll)
+    size_yaw, size_roll, width = int(table[5]), int(table[8]), int(table[9])
+    counts, _, _, minima = _parts(table)
     n = 0
     for di in range(2):
         for dj in range(2):
@@ -376,7 +382,7 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
     xy = np.empty((index.size, 2))
     handed = np.zeros(last - first, dtype=np.int8)
     size_yaw, size_roll = int(table[5]), int(table[8])
-    uniform = _HEADER + int(table[2]) * size_yaw * size_roll
+    uniform = _parts(table)[1]
     out = np.empty(2 * width)
     near, R, rot, F = np.empty(8 * width), np.empty((3, 3)), np.empty(11), np.empty(search[0].size)
     count = 0
