@@ -282,10 +282,10 @@ def configuration_minima(rot, gy, side, near, reach, grid, r_grid, dr_grid, boun
                          wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F):
     """The valid minima's rows of FIELDS (m, 11) by y_w of one configuration (rotation entries
     ``rot``, shift gy [m]): steps 1-5 of the module docstring with the tables' polynomials, and
-    again with their exact fallback where a table flagged a point. With grid coordinates ``near``
-    [m] (increasing; side y_w: the left wheel's y_w), the grid is searched only within ``reach``
-    [m] of them (the TABLE backend's transition cells, near their corners' minima); empty: the
-    whole window. The other arguments as :func:`minima`'s; ``F`` is room for the grid values."""
+    again with their exact fallback where a table flagged a point. Given points ``near`` [m] in
+    the grid's coordinate (the left wheel's y_w, side * y_w; increasing), the grid is searched only
+    within ``reach`` [m] of them (the TABLE backend's transition cells, near their corners'
+    minima); with none, over the whole window. The other arguments as :func:`minima`'s; ``F`` is room for the grid values."""
     found, flagged = _configuration(False, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain,
                                     grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
     if flagged:
@@ -307,10 +307,10 @@ def _configuration(exact, rot, gy, side, near, reach, grid, r_grid, dr_grid, bou
     y = side * grid
     j0, j1 = _window(rot, gy, side, grid, bounds, rail_domain, grid_step)
     flagged = False
-    # the grid's values only place the brackets (each is refined, and checked, with the exact
-    # fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40, misses by 2e-5 of b')
-    # the whole window, or the nodes within reach of each near point (F NaN at the others: no
-    # bracket there)
+    # F on the whole window, or on the nodes within reach of each near point (NaN at the others:
+    # no bracket there). The grid's values only place the brackets (each is refined, and checked,
+    # with the exact fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40,
+    # misses by 2e-5 of b')
     if near.size > 0:
         F[j0:j1] = np.nan
     h = grid[1] - grid[0]
