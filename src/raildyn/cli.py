@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import OptionError, RaildynError
+from .progress import TextProgress
 
 
 def _track_show(args: argparse.Namespace) -> int:
@@ -99,7 +100,7 @@ def _contact_compare(args: argparse.Namespace) -> int:
     print(f"\nTable 2: contact points per configuration over the Table 1 grid ({A.size} configurations"
           f"{', every ' + str(args.grid_stride) + 'th value per axis' if args.grid_stride > 1 else ''}), DIFF")
     counts = metrics.contact_counts(pair, G.ravel(), A.ravel(), B.ravel(), workers=args.workers,
-                                    progress=_progress("Table 2"))
+                                    progress=TextProgress("Table 2"))
     share = np.bincount(counts, minlength=5) / counts.size * 100
     paper2 = metrics.PAPER_TABLE_2[paper_key]
     print(f"{'points':>7} {'configurations':>15} {'raildyn [%]':>12} {'paper [%]':>10}")
@@ -109,15 +110,6 @@ def _contact_compare(args: argparse.Namespace) -> int:
     if share[0] > 0:
         print(f"{0:>7} {int(np.sum(counts == 0)):>15} {share[0]:12.4f} {'-':>10}   (no contact found)")
     return 0
-
-
-def _progress(label: str):
-    def report(fraction: float) -> None:
-        bar = "#" * int(30 * fraction)
-        print(f"\r{label} [{bar:<30}] {100 * fraction:5.1f} %", end="" if fraction < 1 else "\n",
-              file=sys.stderr, flush=True)
-
-    return report
 
 
 def _contact_map(args: argparse.Namespace) -> int:
@@ -174,7 +166,7 @@ def _nn_train(args: argparse.Namespace) -> int:
                           f"name a new file or add --overwrite")
     model, report = train_model(pair, _hidden_sizes(args.hidden), args.samples, args.seed,
                                 progress=lambda line: print(line, flush=True),
-                                data_progress=_progress("DIFF over the Table 3 grid"))
+                                data_progress=TextProgress("DIFF over the Table 3 grid"))
     for k, row in report.items():
         r = row["result"]
         print(f"k={k}: sets {row['sizes']} of {row['available']}, {r.epochs} epochs in {r.seconds:.0f} s "
@@ -197,7 +189,7 @@ def _hidden_sizes(text: str):
 def _nn_evaluate(args: argparse.Namespace) -> int:
     from .contact.nn_training import evaluation_lines
 
-    for line in evaluation_lines(_pair(args), args.weights, args.samples, _progress("DIFF reference data")):
+    for line in evaluation_lines(_pair(args), args.weights, args.samples, TextProgress("DIFF reference data")):
         print(line, flush=True)
     return 0
 

@@ -74,8 +74,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-import sys
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -84,6 +82,7 @@ import numpy as np
 
 from .config import Problems, Section, load_yaml
 from .errors import ContactError, OptionError, ScenarioError, SolverError
+from .progress import TextProgress
 from .units import MM
 
 #: default results folder of a scenario, relative to the working folder; {name} is the scenario name
@@ -438,65 +437,6 @@ def new_folder(folder: str | Path) -> Path:
         except FileExistsError:
             number += 1
             candidate = folder.with_name(f"{folder.name}_{number}")
-
-
-class TextProgress:
-    """A progress bar on stderr, ``label [#####     ]  42.0 %  t = 8.0 s  elapsed 0:12  left 0:16``;
-    call it with the fraction done, :meth:`close` ends the line. On a terminal (``interactive``,
-    by default whether the stream is one) the line is rewritten at each 0.1 %; into a log file a
-    line is added at each 10 % instead. The time left is extrapolated from the rate since the
-    first call (the run's first step), so the set-up before it (static equilibrium, and on the
-    first run after an install the compilation of the kernels, about a minute) does not count."""
-
-    #: per mille between the lines written into a log file
-    LOG_EVERY = 100
-
-    def __init__(self, label: str = "run", duration: float | None = None, stream=None, width: int = 30,
-                 interactive: bool | None = None):
-        self.label, self.duration, self.width = label, duration, width
-        self.stream = stream if stream is not None else sys.stderr
-        if interactive is None:
-            interactive = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.interactive = interactive
-        self.started = time.perf_counter()
-        self._first = None            # (time, fraction) of the first call
-        self._last = -1
-        self._open = False
-
-    def __call__(self, fraction: float) -> None:
-        fraction = min(max(fraction, 0.0), 1.0)
-        now = time.perf_counter()
-        if self._first is None:
-            self._first = (now, fraction)
-        permille = int(1000 * fraction)
-        step = 1 if self.interactive else self.LOG_EVERY
-        if permille // step == self._last // step:
-            return
-        self._last = permille
-        elapsed = now - self.started
-        since, done = now - self._first[0], fraction - self._first[1]
-        left = since * (1.0 - fraction) / done if done > 0.0 else float("nan")
-        bar = "#" * (self.width * permille // 1000)
-        t = f"  t = {fraction * self.duration:.2f} s" if self.duration else ""
-        line = (f"{self.label} [{bar:<{self.width}}] {permille / 10:5.1f} %{t}  "
-                f"elapsed {_clock(elapsed)}  left {_clock(left)} ")
-        self.stream.write(f"\r{line}" if self.interactive else f"{line.rstrip()}\n")
-        self.stream.flush()
-        self._open = self.interactive
-
-    def close(self) -> None:
-        if self._open:
-            self.stream.write("\n")
-            self.stream.flush()
-            self._open = False
-
-
-def _clock(seconds: float) -> str:
-    if not math.isfinite(seconds):
-        return "-:--"
-    minutes, seconds = divmod(int(round(seconds)), 60)
-    hours, minutes = divmod(minutes, 60)
-    return f"{hours}:{minutes:02d}:{seconds:02d}" if hours else f"{minutes}:{seconds:02d}"
 
 
 class Simulation:

@@ -14,7 +14,8 @@ import raildyn
 from raildyn.cli import main
 from raildyn.errors import OptionError, ScenarioError
 from raildyn.results import Results
-from raildyn.scenario import Simulation, TextProgress, compare_results, load_scenario, new_folder
+from raildyn.progress import TextProgress
+from raildyn.scenario import Simulation, compare_results, load_scenario, new_folder
 
 ROOT = Path(__file__).resolve().parents[2]
 VEHICLE = ROOT / "vehicles" / "single_wheelset.yaml"
@@ -322,7 +323,7 @@ def test_text_progress_adds_a_line_at_each_tenth_into_a_log_file():
 
 def test_text_progress_time_left_counts_from_the_first_step(monkeypatch):
     clock = iter([0.0, 100.0, 110.0])   # created; first step after 100 s of set-up; half done 10 s later
-    monkeypatch.setattr("raildyn.scenario.time.perf_counter", lambda: next(clock))
+    monkeypatch.setattr("raildyn.progress.time.perf_counter", lambda: next(clock))
     stream = io.StringIO()
     bar = TextProgress("tiny", stream=stream, interactive=True)
     bar(0.0)
@@ -330,6 +331,21 @@ def test_text_progress_time_left_counts_from_the_first_step(monkeypatch):
     first, second = stream.getvalue().split("\r")[1:]
     assert "elapsed 1:40  left -:--" in first
     assert "elapsed 1:50  left 0:10" in second     # 10 s for the first half: 10 s for the second
+
+
+def test_text_progress_reaching_the_end_closes_the_line_and_a_new_pass_starts_its_own_estimate(monkeypatch):
+    clock = iter([0.0, 0.0, 10.0, 20.0, 50.0, 60.0])
+    monkeypatch.setattr("raildyn.progress.time.perf_counter", lambda: next(clock))
+    stream = io.StringIO()
+    bar = TextProgress("sweep", stream=stream, interactive=True)
+    bar(0.0)
+    bar(0.5)
+    bar(1.0)            # ends the line
+    bar(0.0)            # a second pass, 30 s later
+    bar(0.25)           # 10 s for a quarter: 30 s left
+    lines = stream.getvalue().split("\n")
+    assert len(lines) == 2 and "100.0 %" in lines[0].split("\r")[-1]
+    assert "left 0:30" in lines[1].split("\r")[-1]
 
 
 def test_compare_results_gives_rms_differences_against_the_first_run():

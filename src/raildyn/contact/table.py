@@ -54,7 +54,6 @@ table is built once per placed geometry and these options, and reused from the o
 
 from __future__ import annotations
 
-import sys
 
 import numpy as np
 from numba import njit
@@ -68,6 +67,7 @@ from .diff import chunks
 from .diff_search import configuration_minima, grow, rotation_entries
 from .grid import check_lengths
 from .pair import CURVATURE_WINDOW
+from ..progress import TextProgress
 from ..rotation import rz_rx_into
 
 #: bump when the layout of the cached table changes
@@ -108,19 +108,6 @@ class _Axis:
     @property
     def nodes(self) -> np.ndarray:
         return self.start + self.step * np.arange(self.size)
-
-
-class _Progress:
-    """One progress line on stderr, rewritten in place."""
-
-    def __init__(self, label: str, total: int):
-        self.label, self.total, self.done = label, total, 0
-
-    def advance(self, amount: int) -> None:
-        self.done += amount
-        last = self.done >= self.total
-        print(f"\r{self.label} {100 * self.done / self.total:5.1f} %", end="\n" if last else "", file=sys.stderr,
-              flush=True)
 
 
 def _symmetric_axis(half_range: float, step: float) -> _Axis:
@@ -176,17 +163,25 @@ class Table(ContactBackend):
         nodes = np.meshgrid(*(a.nodes for a in axes), indexing="ij")
         centres = np.meshgrid(*(a.nodes[:-1] + 0.5 * a.step for a in axes), indexing="ij")
         total = nodes[0].size + centres[0].size
-        progress = _Progress(f"TABLE: building the contact table from {total} DIFF configurations "
-                             "(once for this geometry, then cached)", total)
-        count, minima = self._diff_minima(*nodes, progress)
+        bar = TextProgress(f"TABLE: building the contact table from {total} DIFF configurations "
+                           "(once for this geometry, then cached)")
+        done = 0
+
+        def advance(amount: int) -> None:
+            nonlocal done
+            done += amount
+            bar(done / total)
+
+        count, minima = self._diff_minima(*nodes, advance)
         self._prepare(count, minima, np.ones(tuple(a.size - 1 for a in axes), dtype=bool))
-        centre_count, centre_minima = self._diff_minima(*centres, progress)
+        centre_count, centre_minima = self._diff_minima(*centres, advance)
         cell_ok = self._check_cells(centre_count, centre_minima)
         return {"count": count, "minima": minima, "cell_ok": cell_ok}
 
-    def _diff_minima(self, gy, yaw, roll, progress) -> tuple[np.ndarray, np.ndarray]:
+    def _diff_minima(self, gy, yaw, roll, advance) -> tuple[np.ndarray, np.ndarray]:
         """DIFF's minima of the left wheel at configurations given as arrays of one shape S:
-        count (S) and (x_w, y_w) sorted by y_w (S + (width, 2)), zero in unused slots."""
+        count (S) and (x_w, y_w) sorted by y_w (S + (width, 2)), zero in unused slots;
+        ``advance(n)`` after each block of n."""
         G, A, B = (a.ravel() for a in (gy, yaw, roll))
         index, x, y = [], [], []
         for block in chunks(G.size, _BUILD_BLOCK):
@@ -195,7 +190,7 @@ class Table(ContactBackend):
             index.append(found + block.start)
             x.append(trace.x)
             y.append(trace.y)
-            progress.advance(G[block].size)
+            advance(G[block].size)
         index, x, y = (np.concatenate(a) for a in (index, x, y))
         order = np.lexsort((y, index))
         index, x, y = index[order], x[order], y[order]
