@@ -9,9 +9,9 @@ import time
 
 class TextProgress:
     """A progress bar on stderr, ``label [#####     ]  42.0 %  t = 8.0 s  elapsed 0:12  left 0:16``;
-    call it with the fraction done; reaching 1 or :meth:`close` ends the line. On a terminal (``interactive``,
-    by default whether the stream is one) the line is rewritten at each 0.1 %; into a log file a
-    line is added at each 10 % instead. The time left is extrapolated from the rate since the
+    call it with the fraction done; reaching 1 or :meth:`close` ends the line. On a terminal
+    (``interactive``, by default whether the stream is one) the line is rewritten at each 0.1 %;
+    into a log file a line is added at each 10 % instead. The time left is extrapolated from the rate since the
     first call (the run's first step), so the set-up before it (static equilibrium, and on the
     first run after an install the compilation of the kernels, about a minute) does not count. A
     fraction below the previous one starts a new pass (a sweep run twice), with its own estimate."""

@@ -416,14 +416,14 @@ def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, whe
     """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
     ``has_gz``, Gz; nn_polish.inputs): :func:`table_minima`, then point_geometry.contact_points.
     Returns the fields of ContactPoints, then the configurations for DIFF inside the table (the
-    rare ones with an interpolated point off the profiles) and outside it, and those in transition
-    cells (answered here)."""
+    rare ones with a point off the profiles) and outside it, and those answered here in transition
+    cells (the three sets are disjoint, so that each configuration is counted once)."""
     index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
     unusable = handed == 2
     points = point_geometry.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
                                            wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
     return points + (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
-                     np.nonzero(handed == 1)[0] + first)
+                     np.nonzero(~unusable & (handed == 1))[0] + first)
 
 
 @njit(cache=True, nogil=True)
@@ -437,4 +437,4 @@ def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, search, whee
     gap = point_geometry.gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)[2]
     seed_index, seed_y = nn_polish.overlapping(first, index, y, gap, gz, unusable)
     return (seed_index, seed_y, np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
-            np.nonzero(handed == 1)[0] + first)
+            np.nonzero(~unusable & (handed == 1))[0] + first)
