@@ -228,9 +228,11 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
     if side not in SIDES:
         raise OptionError(f"{side!r} is not recognized in option 'side'. Possible values are {list(SIDES)}")
     arrays = [lateral_displacement, yaw, roll] + ([] if vertical_position is None else [vertical_position])
-    if all(type(a) in _SCALARS for a in arrays) and all(map(math.isfinite, arrays)) and max(abs(yaw), abs(roll)) <= MAX_ANGLE:
-        block = np.array(arrays, dtype=float).reshape(len(arrays), 1)   # one configuration, valid: the checks below
-        return Configuration(block[0], block[1], block[2], block[3] if vertical_position is not None else None, SIDES[side])
+    if (type(lateral_displacement) in _SCALARS and type(yaw) in _SCALARS and type(roll) in _SCALARS
+            and (vertical_position is None or type(vertical_position) in _SCALARS)
+            and math.isfinite(sum(arrays)) and abs(yaw) <= MAX_ANGLE and abs(roll) <= MAX_ANGLE):
+        # one configuration, valid by the checks below (an online call: its cost matters)
+        return _one_configuration(np.array(arrays, dtype=float).reshape(len(arrays), 1), SIDES[side])
     try:
         arrays = [np.asarray(a, dtype=float) for a in arrays]
         shape = np.broadcast_shapes(*(a.shape for a in arrays))
@@ -259,6 +261,15 @@ def checked_configuration(rows: np.ndarray, side: str) -> Configuration:
                 raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= "
                                    f"{MAX_ANGLE} rad (a wheelset turned this far is off the track)")
     return Configuration(rows[0], rows[1], rows[2], rows[3] if len(rows) == 4 else None, SIDES[side])
+
+
+def _one_configuration(rows: np.ndarray, side: float) -> Configuration:
+    """The Configuration of checked rows (3 or 4, 1), built without the frozen dataclass's
+    __init__ (which sets each field through object.__setattr__: 1.4 us of a 15-20 us online call)."""
+    config = object.__new__(Configuration)
+    config.__dict__.update(lateral_displacement=rows[0], yaw=rows[1], roll=rows[2],
+                           vertical_position=rows[3] if len(rows) == 4 else None, side=side)
+    return config
 
 
 _REGISTRY: dict[str, type[ContactBackend]] = {}

@@ -64,6 +64,8 @@ def in_blocks(search, n: int) -> list:
     blocks per thread, of at least _CHUNK configurations (fewer calls into the kernels, each of
     which takes the GIL to start and to return; NN over 1e5 configurations: 0.66 us per
     configuration with blocks of 512, 0.57 with 12,500)."""
+    if n <= _CHUNK:                               # one block (an online call): no slicing
+        return [search(slice(0, n))] if n else []
     blocks = chunks(n, max(_CHUNK, -(-n // (_BLOCKS_PER_THREAD * _THREADS))))
     if len(blocks) > 1 and _THREADS > 1:
         from concurrent.futures import ThreadPoolExecutor

@@ -1,6 +1,6 @@
 """A feed-forward network with one tanh hidden layer and a linear output layer (paper section 4.1.2),
 evaluated in double precision with numpy (training), compiled for online use (numba,
-:func:`evaluate_point`), and differentiated exactly with CasADi.
+:func:`evaluate_columns`), and differentiated exactly with CasADi.
 
     y = W2 tanh(W1 u + b1) + b2,    u in [-1, 1]^n_in (scaled inputs), y (n_out,) scaled outputs
 
@@ -58,7 +58,7 @@ def evaluate(layout: Layout, w: np.ndarray, u: np.ndarray) -> np.ndarray:
 
 
 def pack(layout: Layout, w: np.ndarray) -> np.ndarray:
-    """The packed array of a network for :func:`evaluate_point`: [n_in, hidden, n_out, W1^T
+    """The packed array of a network for :func:`evaluate_columns`: [n_in, hidden, n_out, W1^T
     (row-major, n_in x hidden), b1, W2 (row-major, n_out x hidden), b2], the parameters rounded to
     float32 (the online networks have always been evaluated with float32 parameters; the rounding
     moves the outputs by about 1e-5 of their scaled range against :func:`evaluate`, microns on the
@@ -98,39 +98,58 @@ def fast_tanh(x):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def evaluate_point(net, start, u, hidden, out):
-    """The outputs (n_out,) into ``out`` of the network packed (:func:`pack`) in ``net`` from index
-    ``start``, at the scaled inputs u (n_in,): y = W2 tanh(W1 u + b1) + b2 with tanh by
-    :func:`fast_tanh`, in float64; ``hidden`` is room for the hidden layer (at least its size).
-    The loops run over the hidden neurons innermost, in any order of the sums, and without the
-    division's zero check (error_model "numpy"), so that they vectorize."""
+def evaluate_columns(net, start, u, m, out, hidden):
+    """The outputs out[:, :m] (n_out, >= m) of the network packed (:func:`pack`) in ``net`` from
+    index ``start`` at m scaled inputs, the columns u[:, :m] (n_in, >= m): y = W2 tanh(W1 u + b1)
+    + b2 with tanh by :func:`fast_tanh`, in float64, one hidden neuron at a time over all m
+    inputs (``hidden``: room for m values). The loops over the inputs are innermost and
+    independent, so they vectorize whatever the layer sizes (over the neurons of one input they
+    would leave a remainder of a 90-neuron layer to scalar code): NN's online pipeline evaluates
+    each k-network once for all configurations of that k in a stage of its batch."""
     n_in, size, n_out = int(net[start]), int(net[start + 1]), int(net[start + 2])
     w1 = start + 3
     b1 = w1 + size * n_in
     w2 = b1 + size
     b2 = w2 + n_out * size
-    for j in range(size):
-        hidden[j] = net[b1 + j]
-    for i in range(n_in):
-        ui = u[i]
-        for j in range(size):
-            hidden[j] += net[w1 + i * size + j] * ui
-    for j in range(size):
-        hidden[j] = fast_tanh(hidden[j])
     for o in range(n_out):
-        total = net[b2 + o]
-        for j in range(size):
-            total += net[w2 + o * size + j] * hidden[j]
-        out[o] = total
+        bias = net[b2 + o]
+        for c in range(m):
+            out[o, c] = bias
+    for j in range(size):
+        bias = net[b1 + j]
+        for c in range(m):
+            hidden[c] = bias
+        for i in range(n_in):
+            weight = net[w1 + i * size + j]
+            for c in range(m):
+                hidden[c] += weight * u[i, c]
+        for c in range(m):
+            hidden[c] = fast_tanh(hidden[c])
+        for o in range(n_out):
+            weight = net[w2 + o * size + j]
+            for c in range(m):
+                out[o, c] += weight * hidden[c]
+
+
+#: inputs per call of :func:`evaluate_columns` in :func:`evaluate_packed` (its arrays stay in L1)
+_COLUMNS = 256
 
 
 @njit(cache=True, nogil=True)
 def evaluate_packed(net, u):
-    """:func:`evaluate_point` at the rows of u (N, n_in): outputs (N, n_out)."""
-    out = np.empty((u.shape[0], int(net[2])))
-    hidden = np.empty(int(net[1]))
-    for n in range(u.shape[0]):
-        evaluate_point(net, 0, u[n], hidden, out[n])
+    """:func:`evaluate_columns` at the rows of u (N, n_in): outputs (N, n_out)."""
+    n_in, n_out = int(net[0]), int(net[2])
+    out = np.empty((u.shape[0], n_out))
+    columns, outputs, hidden = np.empty((n_in, _COLUMNS)), np.empty((n_out, _COLUMNS)), np.empty(_COLUMNS)
+    for first in range(0, u.shape[0], _COLUMNS):
+        m = min(u.shape[0] - first, _COLUMNS)
+        for c in range(m):
+            for i in range(n_in):
+                columns[i, c] = u[first + c, i]
+        evaluate_columns(net, 0, columns, m, outputs, hidden)
+        for c in range(m):
+            for o in range(n_out):
+                out[first + c, o] = outputs[o, c]
     return out
 
 

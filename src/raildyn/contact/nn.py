@@ -85,7 +85,7 @@ class PointNetwork:
 
     def predict(self, scaled_inputs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """x_w and y_w [m], each (N, k), ordered by y_w as trained (the compiled evaluation of the
-        online pipeline, network.evaluate_point)."""
+        online pipeline, network.evaluate_columns)."""
         scaled = np.ascontiguousarray(scaled_inputs, dtype=float).reshape(-1, self.layout.inputs)
         out = evaluate_packed(self.packed, scaled)
         out = self.output_low + 0.5 * (out + 1.0) * (self.output_high - self.output_low)
@@ -218,7 +218,7 @@ class NeuralNetwork(ContactBackend):
         results = nn_polish.block_results(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,
                                           config.size)
         parts = [ContactPoints(config.size, *fields) for *fields, _ in results]
-        fallback = np.concatenate([result[-1] for result in results])
+        fallback = nn_polish.joined(results, -1)
         if fallback.size:
             parts.append(diff_points(self.pair, config, fallback, True))
         return ContactPoints.concatenate(parts, config.size)

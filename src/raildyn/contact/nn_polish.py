@@ -15,7 +15,7 @@ from ..borrow import borrowed
 from .classify import count_at
 from .diff import in_blocks
 from .diff_search import difference_derivatives, rotation_entries
-from .network import evaluate_point
+from .network import evaluate_columns
 from ..rotation import rz_rx_into
 from .point_geometry import assemble_points, profile_at
 
@@ -42,7 +42,12 @@ def _point_values(rot, gy, x, y, wheel, rail, r0):
     p_z) (eq 35; the rail point below it), b and b' there (NaN off the profiles), summed as
     point_geometry.vertical_gaps does; and r'', b'' [1/m]."""
     f, dr, ddr = profile_at(wheel, y)
-    r = r0 + f
+    return _rail_values(rot, gy, x, y, r0 + f, dr, ddr, rail)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _rail_values(rot, gy, x, y, r, dr, ddr, rail):
+    """:func:`_point_values` from the wheel's r, r', r'' at (x, y)."""
     Q = np.sqrt(r * r - x * x)
     y_r = rot[3] * x + rot[4] * y + rot[5] * -Q + gy
     b, db, ddb = profile_at(rail, y_r)
@@ -50,11 +55,11 @@ def _point_values(rot, gy, x, y, wheel, rail, r0):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step):
-    """At the wheel point (x, y): whether D's Hessian is positive definite (eq 38), |grad D|
-    (inf where not finite), the Newton step (dx, dy) on eq (36), zero where the Hessian is not
-    positive or the step is longer than ``max_step`` [m], and the point's :func:`_point_values`."""
-    values, ddr, ddb = _point_values(rot, gy, x, y, wheel, rail, r0)
+def _newton_step(rot, x, values, ddr, ddb, max_step):
+    """At a wheel point (x, y) with :func:`_point_values` ``values``, ``ddr``, ``ddb``: whether
+    D's Hessian is positive definite (eq 38), |grad D| (inf where not finite) and the Newton step
+    (dx, dy) on eq (36), zero where the Hessian is not positive or the step is longer than
+    ``max_step`` [m]."""
     r, dr, Q, _, _, _, _, db = values
     D_x, D_y, D_xx, D_xy, D_yy = difference_derivatives(rot, x, r, dr, ddr, Q, db, ddb)
     det = D_xx * D_yy - D_xy * D_xy
@@ -66,10 +71,10 @@ def _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step):
     dx, dy = -(D_yy * D_x - D_xy * D_y) * inverse, -(D_xx * D_y - D_xy * D_x) * inverse
     if not (minimum and dx * dx + dy * dy < max_step * max_step):
         dx = dy = 0.0
-    return minimum, gradient, dx, dy, values
+    return minimum, gradient, dx, dy
 
 
-@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, error_model="numpy")
 def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
     """The polished wheel point (x_w, y_w) [m] of the network point (x, y) of a configuration with
     rotation entries ``rot`` (diff_search.rotation_entries) and shift Gy [m]: from each start (the
@@ -80,9 +85,17 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
     smaller and it lies within ``max_step`` of the network point. ``wheel``, ``rail``: the tables'
     kernel arrays. Also returns the :func:`_point_values` at the network point and at the
     returned point (from the evaluations made there)."""
+    values, ddr, ddb = _point_values(rot, gy, x, y, wheel, rail, r0)
+    return _polish_from(values, ddr, ddb, rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _polish_from(values, ddr, ddb, rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
+    """:func:`polish`, given its first evaluation: the :func:`_point_values` at the network point."""
     rot, offsets, wheel, rail = borrowed((rot, offsets, wheel, rail))
     best_x, best_y = x, y
-    minimum, gradient, dx, dy, current = _gradient_step(rot, gy, x, y, wheel, rail, r0, max_step)
+    minimum, gradient, dx, dy = _newton_step(rot, x, values, ddr, ddb, max_step)
+    current = values
     start = best = gradient                                     # at the network's own point
     start_values = best_values = current
     for n in range(offsets.size):
@@ -91,7 +104,8 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
         x1, y1 = x, y + offsets[n]
         for step in range(steps + 1):
             if n > 0 or step > 0:
-                minimum, gradient, dx, dy, current = _gradient_step(rot, gy, x1, y1, wheel, rail, r0, max_step)
+                current, ddr, ddb = _point_values(rot, gy, x1, y1, wheel, rail, r0)
+                minimum, gradient, dx, dy = _newton_step(rot, x1, current, ddr, ddb, max_step)
             if step < steps:
                 if dx * dx + dy * dy <= STEP_TOLERANCE * STEP_TOLERANCE:
                     break                                       # converged (or no step): the rest would stay
@@ -100,6 +114,12 @@ def polish(rot, gy, x, y, steps, offsets, max_step, wheel, rail, r0):
         if minimum and gradient < best and (x1 - x) ** 2 + (y1 - y) ** 2 < max_step * max_step:
             best_x, best_y, best, best_values = x1, y1, gradient, current
     return best_x, best_y, start_values, best_values
+
+
+#: configurations per stage of :func:`_fill_minima`: each k-network runs once over a stage's
+#: configurations of that k, and the first look-ups of all its points (independent, so that their
+#: cache misses overlap) come before their polish
+STAGE = 64
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -123,68 +143,112 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     index = np.empty((last - first) * most, dtype=np.int64)
     p_w, values = np.empty((index.size, 3)), np.empty((index.size, _VALUES))
     unusable = np.zeros(last - first, dtype=np.bool_)
-    # scratch (_fill_minima has its layout)
-    work = np.empty(26 + 6 * most + int(model[7]))
-    net_values, best_values = np.empty((most, _VALUES)), np.empty((most, _VALUES))
-    order, twin = np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
-    count = _fill_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step,
-                         wheel, rail, r0, most, index, p_w, values, unusable, work, net_values, best_values, order, twin)
+    # a stage's scratch (_fill_minima has its layout)
+    counts, members = np.empty(STAGE, dtype=np.int64), np.empty(STAGE, dtype=np.int64)
+    scaled, outputs = np.empty((size, 3, STAGE)), np.empty((size, 2 * most, STAGE))
+    signs, rotations, R = np.empty(STAGE), np.empty((STAGE, 11)), np.empty((3, 3))
+    network_points, starts = np.empty((STAGE * most, 2)), np.empty((STAGE * most, _VALUES + 2))
+    hidden, per_k = np.empty(STAGE), np.empty(size, dtype=np.int64)
+    best_x, best_y = np.empty(most), np.empty(most)
+    best_values, order, twin = np.empty((most, _VALUES)), np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
+    count = 0
+    for stage in range(first, last, STAGE):
+        count = _fill_minima(stage, min(last, stage + STAGE), first, gy, yaw, roll, side, model, classifier, tolerance,
+                             steps, offsets, max_step, wheel, rail, r0, count, index, p_w, values, unusable, counts,
+                             members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k,
+                             best_x, best_y, best_values, order, twin)
     v = values[:count]
     return (index[:count], p_w[:count], v[:, 3:5].copy(), v[:, 5] - v[:, 6], v[:, 0].copy(), v[:, 1].copy(),
             v[:, 6].copy(), v[:, 7].copy(), unusable)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _fill_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel, rail,
-                 r0, most, index, p_w, values, unusable, work, net_values, best_values, order, twin):
-    """:func:`network_minima`'s loop over its configurations, into the arrays it allocated (its
-    outputs, and scratch: ``work`` holds the inputs, the scaled inputs, [R2] and its entries, the
-    network's outputs, and per point the network's and the polished (x_w, y_w), then the hidden
-    layer; per point the _point_values at the network's and the polished point, an order and twin
-    flags), all borrowed here; returns the number of points."""
-    (gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, work, net_values, best_values,
-     order, twin) = borrowed((gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, work,
-                              net_values, best_values, order, twin))
+def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel,
+                 rail, r0, count, index, p_w, values, unusable, counts, members, scaled, outputs, signs, rotations, R,
+                 network_points, starts, hidden, per_k, best_x, best_y, best_values, order, twin):
+    """:func:`network_minima`'s stage of configurations begin..end-1 (of first..): their points
+    appended to its outputs from row ``count`` on; returns the new number of points. Scratch, per
+    configuration of the stage: its k (0: none), its place among the stage's configurations of
+    that k and the sign of x_w (``counts``, ``members``, ``signs``), its [R2] entries
+    (``rotations``; ``R`` for [R2] itself); per k: the scaled inputs and the network's outputs of
+    its configurations (``scaled``, ``outputs``, by column; ``per_k`` of them, ``hidden`` room
+    for one neuron's values); per point: the network's (x_w, y_w) and the _point_values, r'' and
+    b'' there (``network_points``, ``starts``); per point of one configuration: the polished
+    points and their _point_values, an order and twin flags. All borrowed here."""
+    (gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, counts, members, scaled,
+     outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values, order,
+     twin) = borrowed((gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, counts,
+                       members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x,
+                       best_y, best_values, order, twin))
     size = int(model[6])
-    phi, u, R, rot = work[0:3], work[3:6], work[6:15].reshape((3, 3)), work[15:26]
-    out, net_x, net_y = work[26:26 + 2 * most], work[26 + 2 * most:26 + 3 * most], work[26 + 3 * most:26 + 4 * most]
-    best_x, best_y, hidden = work[26 + 4 * most:26 + 5 * most], work[26 + 5 * most:26 + 6 * most], work[26 + 6 * most:]
-    count = 0
-    for c in range(first, last):
+    per_k[:] = 0
+    for c in range(begin, end):
         # the left wheel with alpha >= 0 (training_data's symmetries): x_w = sx x, y_w = side y
+        i = c - begin
+        counts[i] = 0
         mapped_yaw = side * yaw[c]
-        sx = -1.0 if mapped_yaw < 0.0 else 1.0
-        phi[0], phi[1], phi[2] = abs(mapped_yaw), side * roll[c], side * gy[c]
+        signs[i] = -1.0 if mapped_yaw < 0.0 else 1.0
+        phi = (abs(mapped_yaw), side * roll[c], side * gy[c])
         inside = True
-        for i in range(3):
-            span = tolerance * (model[3 + i] - model[i])
-            inside = inside and model[i] - span <= phi[i] <= model[3 + i] + span
+        for d in range(3):
+            span = tolerance * (model[3 + d] - model[d])
+            inside = inside and model[d] - span <= phi[d] <= model[3 + d] + span
         if not inside:
             unusable[c - first] = True
             continue
-        k = count_at(classifier, phi[0], phi[1], phi[2])                 # step 1
+        k = count_at(classifier, phi[0], phi[1], phi[2])                   # step 1
         if not (k < size and model[8 + k] >= 0.0):
             unusable[c - first] = True
             continue
+        counts[i], members[i] = k, per_k[k]
+        for d in range(3):                                                 # eq (55) scaled to [-1, 1]
+            scaled[k, d, per_k[k]] = 2.0 * (phi[d] - model[d]) / (model[3 + d] - model[d]) - 1.0
+        per_k[k] += 1
+    for k in range(size):                                                  # step 2
+        if per_k[k] > 0:
+            evaluate_columns(model, int(model[8 + k]) + 1 + 4 * k, scaled[k], per_k[k], outputs[k], hidden)
+    # the network's points and the first evaluation there: the wheel's look-ups of all points of
+    # the stage, then the rail's
+    p = 0
+    for c in range(begin, end):
+        i, k = c - begin, counts[c - begin]
+        if k == 0:
+            continue
+        rz_rx_into(yaw[c], roll[c], R)                                     # eq (8)
+        rotation_entries(R, rotations[i])
         block = int(model[8 + k])
-        for i in range(3):                                                 # eq (55) scaled to [-1, 1]
-            u[i] = 2.0 * (phi[i] - model[i]) / (model[3 + i] - model[i]) - 1.0
-        evaluate_point(model, block + 1 + 4 * k, u, hidden, out)          # step 2
-        rz_rx_into(yaw[c], roll[c], R)                                      # eq (8)
-        rotation_entries(R, rot)
         for j in range(k):
             low_x, low_y = model[block + 1 + 2 * j], model[block + 2 + 2 * j]
             high_x, high_y = model[block + 1 + 2 * k + 2 * j], model[block + 2 + 2 * k + 2 * j]
-            net_x[j] = sx * (low_x + 0.5 * (out[2 * j] + 1.0) * (high_x - low_x))
-            net_y[j] = side * (low_y + 0.5 * (out[2 * j + 1] + 1.0) * (high_y - low_y))
-            if steps > 0:                                                  # step 3
-                best_x[j], best_y[j], start_values, end_values = polish(rot, gy[c], net_x[j], net_y[j], steps,
-                                                                        offsets, max_step, wheel, rail, r0)
+            x = signs[i] * (low_x + 0.5 * (outputs[k, 2 * j, members[i]] + 1.0) * (high_x - low_x))
+            y = side * (low_y + 0.5 * (outputs[k, 2 * j + 1, members[i]] + 1.0) * (high_y - low_y))
+            network_points[p, 0], network_points[p, 1] = x, y
+            starts[p, 0], starts[p, 1], starts[p, _VALUES] = profile_at(wheel, y)
+            p += 1
+    p = 0
+    for c in range(begin, end):
+        for j in range(counts[c - begin]):
+            x, y = network_points[p, 0], network_points[p, 1]
+            start, ddr, ddb = _rail_values(rotations[c - begin], gy[c], x, y, r0 + starts[p, 0], starts[p, 1],
+                                           starts[p, _VALUES], rail)
+            for m in range(_VALUES):
+                starts[p, m] = start[m]
+            starts[p, _VALUES + 1] = ddb
+            p += 1
+    p = 0
+    for c in range(begin, end):
+        k = counts[c - begin]
+        for j in range(k):                                                 # step 3
+            x, y, s = network_points[p + j, 0], network_points[p + j, 1], starts[p + j]
+            start = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7])
+            if steps > 0:
+                best_x[j], best_y[j], _, end_values = _polish_from(start, s[_VALUES], s[_VALUES + 1],
+                                                                   rotations[c - begin], gy[c], x, y, steps, offsets,
+                                                                   max_step, wheel, rail, r0)
             else:
-                best_x[j], best_y[j] = net_x[j], net_y[j]
-                start_values = end_values = _point_values(rot, gy[c], net_x[j], net_y[j], wheel, rail, r0)[0]
-            for i in range(_VALUES):
-                net_values[j, i], best_values[j, i] = start_values[i], end_values[i]
+                best_x[j], best_y[j], end_values = x, y, start
+            for m in range(_VALUES):
+                best_values[j, m] = end_values[m]
         if steps > 0:
             # points that went to the same minimum as another of their configuration keep the
             # network's positions (neighbours in the order of y_w, stable)
@@ -201,8 +265,8 @@ def _fill_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance,
                     twin[a] = twin[b] = True
             for j in range(k):
                 if twin[j]:
-                    best_x[j], best_y[j] = net_x[j], net_y[j]
-                    best_values[j, :] = net_values[j, :]
+                    best_x[j], best_y[j] = network_points[p + j, 0], network_points[p + j, 1]
+                    best_values[j, :] = starts[p + j, :_VALUES]
         for j in range(k):
             index[count] = c
             p_w[count, 0], p_w[count, 1], p_w[count, 2] = best_x[j], best_y[j], -best_values[j, 2]   # eq (9)
@@ -210,6 +274,7 @@ def _fill_minima(first, last, gy, yaw, roll, side, model, classifier, tolerance,
             if not np.isfinite(best_values[j, 5] - best_values[j, 6]):
                 unusable[c - first] = True                                 # off the wheel or above no rail
             count += 1
+        p += k
     return count
 
 
@@ -260,10 +325,15 @@ def block_results(kernel, inputs: tuple, arguments: tuple, n: int) -> list:
         kernel(0, 0, *inputs, *arguments)]
 
 
+def joined(results: list, field: int) -> np.ndarray:
+    """The array ``field`` of each of :func:`block_results`' blocks, joined (no copy of one)."""
+    return results[0][field] if len(results) == 1 else np.concatenate([result[field] for result in results])
+
+
 def blocks(kernel, inputs: tuple, arguments: tuple, n: int) -> tuple:
     """:func:`block_results` joined over the blocks."""
     parts = block_results(kernel, inputs, arguments, n)
-    return parts[0] if len(parts) == 1 else tuple(np.concatenate(arrays) for arrays in zip(*parts))
+    return parts[0] if len(parts) == 1 else tuple(joined(parts, field) for field in range(len(parts[0])))
 
 
 def inputs(config) -> tuple:

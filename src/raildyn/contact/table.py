@@ -255,8 +255,7 @@ class Table(ContactBackend):
         # each block's points and DIFF's are joined in one copy
         results = nn_polish.block_results(find_points, nn_polish.inputs(config), self.kernel_arguments, config.size)
         parts = [ContactPoints(config.size, *fields) for *fields, _, _, _ in results]
-        off_profiles = np.concatenate([result[-3] for result in results])
-        outside = np.concatenate([result[-2] for result in results])
+        off_profiles, outside = nn_polish.joined(results, -3), nn_polish.joined(results, -2)
         self._count(config.size, sum(result[-1].size for result in results), off_profiles, outside)
         for subset, marked in ((off_profiles, False), (outside, True)):
             if subset.size:
