@@ -45,8 +45,9 @@ from . import diff_search
 from .base import Configuration, ContactBackend, ContactPoints, columns, points_from_gaps, points_from_minima, register
 
 #: bump when DIFF's results change (it keys the cached DIFF-derived data, contact/cache.py);
-#: 2: roots beside the profiles' joins (_join_brackets)
-REVISION = 2
+#: 2: roots beside the profiles' joins (_join_brackets); 3: the profile tables' 20 um cells
+#: (profiles/table.py STEP; minima moved by up to 6e-10 m, penetrations by 1e-13 m)
+REVISION = 3
 _JOIN_SAMPLES = 7           # samples of F over +-1.5 grid steps around each profile join
 _CHUNK = 512                # the fewest configurations per block of a batch
 _THREADS = min(os.cpu_count() or 1, 4)  # threads sharing the blocks of a large batch

@@ -15,9 +15,9 @@ inside the section and carried to the join by a third-order Taylor step (f''' fr
 profiles' sections do not meet exactly (UIC60's arcs leave 84 nm steps in w), so an exact
 function that inverts a coordinate change (the rail's b(y_r)) is meaningless within a few nm
 of a join. Runs of cells whose polynomial misses f' (below) are laid out again as sections of
-cells 8 times narrower, and what still misses 8 times narrower again (625, then 78 nm: the
+cells 8 times narrower, and what still misses 8 times narrower again (2.5 um, then 312 nm: the
 rail's gauge corner, where |b'| rises to 40 at 1/40 and to 210 at 1/20, and its field-side end).
-Cells where a polynomial still misses the exact function at the cell's quarter points by
+Cells where a polynomial still misses the exact function at any of 7 points of the cell by
 more than 1e-12 m in f, 1e-9 (1 + |f'|) in f' or 1e-3 (1 + |f''|) in f'' -- where the profile
 turns steeply, e.g. into a flank or to a vertical flange back -- are evaluated by the exact
 function instead, so speed is not bought with accuracy.
@@ -39,6 +39,15 @@ _ONE_SIDED = 1e-7
 #: how many times smaller the cells of a steep turn are, per level of refinement, and the levels
 _REFINE = 8
 _LEVELS = 2
+#: [m] the widest cells. 20 um: the wheel's table 0.43 MB, the rail's 0.26 MB, together within
+#: one core's 1 MB L2 cache (at 5 um, 1.7 and 1.0 MB: NN's kernel waited for memory at the first
+#: look-up of every point, and took 15-20 % longer); the quintic's error in f grows as step^6 but
+#: stays below 3e-14 m, and f'' is more accurate than from narrower cells, whose coefficients'
+#: round-off it divides by step^2 (6e-5 against 3e-6 relative at most, S1002)
+STEP = 20e-6
+#: where in each cell the polynomial is checked against the exact function (fractions of its
+#: width): at 20 um the quarter points alone passed a cell of UIC60's whose f' missed by 4e-9
+_CHECKS = (0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875)
 #: [m] the accuracy of :meth:`HermiteTable.value`
 _VALUE_TOLERANCE = 1e-9
 #: f'' relative to 1 + |f''| (the "all" kind): f'' enters only DIFF's Newton steps and the
@@ -58,7 +67,7 @@ class HermiteTable:
     """(f, f', f'') of ``exact`` on [joins[0], joins[-1]] [m], cells of width <= ``step`` [m]
     that never straddle one of the inner ``joins``."""
 
-    def __init__(self, exact: ExactFunction, joins: Sequence[float], step: float = 5.0e-6):
+    def __init__(self, exact: ExactFunction, joins: Sequence[float], step: float = STEP):
         joins = np.asarray(joins, dtype=float)
         self.exact = exact
         self._key = next(_KEYS)
@@ -121,7 +130,7 @@ class HermiteTable:
         self._exact_value_cells = self._exact_cells.copy()
         self._exact_mean_cells = self._exact_cells.copy()
         self._pack()
-        for fraction in (0.25, 0.5, 0.75):
+        for fraction in _CHECKS:
             inner = a + fraction * h
             (f, df, ddf), truth = self(inner), exact(inner)
             slope_missed = np.abs(df - truth[1]) > 1e-9 * (1 + np.abs(truth[1]))
