@@ -23,6 +23,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..errors import OptionError
+
 #: the classifier option values of the NN backend
 CLASSIFIERS = ("transitions", "lines")
 _RESTARTS = 6  # Nelder-Mead restarts of the line fit
@@ -160,11 +162,22 @@ class TransitionClassifier:
     def kernel_array(self) -> np.ndarray:
         """The packed array of :func:`count_at`: [0 (the transitions' kind), n_alpha, n_beta, T,
         the (alpha, beta) ends low and high, positions (n_alpha, n_beta, T) [m] (NaN: no such
-        transition), values (n_alpha, n_beta, T + 1)], C order."""
+        transition), then per line one code (n_alpha, n_beta)], C order. A line's code holds its
+        values (T + 1 counts, _CODE_BITS bits each, the first lowest) and above them which of its
+        positions are finite (T bits), as an integer exact in a float64: two lines have the same
+        sequence of counts and transitions exactly when their codes are equal (one comparison in
+        place of 2T + 1)."""
         if self._packed is None:
             n_alpha, n_beta, T = self.positions.shape
+            if _CODE_BITS * (T + 1) + T > 53 or self.values.max(initial=0) >= 1 << _CODE_BITS:
+                raise OptionError(f"a transitions classifier of {T} transitions per line, counts up to "
+                                  f"{self.values.max()}, cannot be coded (at most 9 transitions, counts below 16)")
+            shifts = np.arange(T + 1) * _CODE_BITS
+            codes = (self.values.astype(np.int64) << shifts).sum(axis=-1)
+            finite = np.isfinite(self.positions).astype(np.int64)
+            codes += (finite << (_CODE_BITS * (T + 1) + np.arange(T))).sum(axis=-1)
             self._packed = np.concatenate([[_TRANSITIONS, n_alpha, n_beta, T], self.low, self.high,
-                                           self.positions.ravel(), self.values.ravel().astype(float)])
+                                           self.positions.ravel(), codes.ravel().astype(float)])
         return self._packed
 
     def to_arrays(self) -> dict[str, np.ndarray]:
@@ -180,6 +193,8 @@ class TransitionClassifier:
 #: the kinds of packed classifier (first entry of :meth:`TransitionClassifier.kernel_array` and
 #: :meth:`LineClassifier.kernel_array`)
 _TRANSITIONS, _LINES = 0.0, 1.0
+#: bits of one count in a line's code (TransitionClassifier.kernel_array)
+_CODE_BITS = 4
 
 
 @njit(cache=True, nogil=True)
@@ -195,7 +210,7 @@ def count_at(packed, alpha, beta, gy):
         return k
     n_alpha, n_beta, T = int(packed[1]), int(packed[2]), int(packed[3])
     positions = 8
-    values = positions + n_alpha * n_beta * T
+    codes = positions + n_alpha * n_beta * T
     # the cell of the (alpha, beta) grid and the fractions t in it
     u = (alpha - packed[4]) / (packed[6] - packed[4]) * (n_alpha - 1)
     v = (beta - packed[5]) / (packed[7] - packed[5]) * (n_beta - 1)
@@ -210,13 +225,8 @@ def count_at(packed, alpha, beta, gy):
     for c in range(1, 4):
         if weights[c] > weights[nearest]:
             nearest = c
-    alike = True
-    for c in range(1, 4):
-        for m in range(T + 1):
-            alike = alike and packed[values + nodes[c] * (T + 1) + m] == packed[values + nodes[0] * (T + 1) + m]
-        for m in range(T):
-            alike = alike and (np.isfinite(packed[positions + nodes[c] * T + m])
-                               == np.isfinite(packed[positions + nodes[0] * T + m]))
+    code = packed[codes + nodes[0]]
+    alike = packed[codes + nodes[1]] == code and packed[codes + nodes[2]] == code and packed[codes + nodes[3]] == code
     run = 0
     for m in range(T):
         line = packed[positions + nodes[nearest] * T + m]
@@ -227,7 +237,7 @@ def count_at(packed, alpha, beta, gy):
                 line += weights[c] * (position if np.isfinite(position) else 0.0)
         if gy > line:
             run += 1
-    return int(packed[values + nodes[nearest] * (T + 1) + run])
+    return (int(packed[codes + nodes[nearest]]) >> (_CODE_BITS * run)) & ((1 << _CODE_BITS) - 1)
 
 
 @njit(cache=True, nogil=True)

@@ -141,7 +141,8 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
         if model[8 + k] >= 0.0:
             most = k
     index = np.empty((last - first) * most, dtype=np.int64)
-    p_w, values = np.empty((index.size, 3)), np.empty((index.size, _VALUES))
+    p_w, rail_xy, gap = np.empty((index.size, 3)), np.empty((index.size, 2)), np.empty(index.size)
+    r, dr, b, db = np.empty(index.size), np.empty(index.size), np.empty(index.size), np.empty(index.size)
     unusable = np.zeros(last - first, dtype=np.bool_)
     # a stage's scratch (_fill_minima has its layout)
     counts, members = np.empty(STAGE, dtype=np.int64), np.empty(STAGE, dtype=np.int64)
@@ -154,20 +155,21 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     count = 0
     for stage in range(first, last, STAGE):
         count = _fill_minima(stage, min(last, stage + STAGE), first, gy, yaw, roll, side, model, classifier, tolerance,
-                             steps, offsets, max_step, wheel, rail, r0, count, index, p_w, values, unusable, counts,
+                             steps, offsets, max_step, wheel, rail, r0, count, index, p_w, rail_xy, gap, r, dr, b, db,
+                             unusable, counts,
                              members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k,
                              best_x, best_y, best_values, order, twin)
-    v = values[:count]
-    return (index[:count], p_w[:count], v[:, 3:5].copy(), v[:, 5] - v[:, 6], v[:, 0].copy(), v[:, 1].copy(),
-            v[:, 6].copy(), v[:, 7].copy(), unusable)
+    return (index[:count], p_w[:count], rail_xy[:count], gap[:count], r[:count], dr[:count], b[:count], db[:count],
+            unusable)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel,
-                 rail, r0, count, index, p_w, values, unusable, counts, members, scaled, outputs, signs, rotations, R,
-                 network_points, starts, hidden, per_k, best_x, best_y, best_values, order, twin):
+                 rail, r0, count, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts, members, scaled, outputs,
+                 signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values, order, twin):
     """:func:`network_minima`'s stage of configurations begin..end-1 (of first..): their points
-    appended to its outputs from row ``count`` on; returns the new number of points. Scratch, per
+    written into its outputs (``index`` to ``db``) from row ``count`` on; returns the new number of
+    points. Scratch, per
     configuration of the stage: its k (0: none), its place among the stage's configurations of
     that k and the sign of x_w (``counts``, ``members``, ``signs``), its [R2] entries
     (``rotations``; ``R`` for [R2] itself); per k: the scaled inputs and the network's outputs of
@@ -175,11 +177,11 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tole
     for one neuron's values); per point: the network's (x_w, y_w) and the _point_values, r'' and
     b'' there (``network_points``, ``starts``); per point of one configuration: the polished
     points and their _point_values, an order and twin flags. All borrowed here."""
-    (gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, counts, members, scaled,
-     outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values, order,
-     twin) = borrowed((gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, values, unusable, counts,
-                       members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x,
-                       best_y, best_values, order, twin))
+    (gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts,
+     members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values,
+     order, twin) = borrowed((gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, rail_xy, gap, r, dr,
+                              b, db, unusable, counts, members, scaled, outputs, signs, rotations, R, network_points,
+                              starts, hidden, per_k, best_x, best_y, best_values, order, twin))
     size = int(model[6])
     per_k[:] = 0
     for c in range(begin, end):
@@ -260,18 +262,21 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tole
                     m -= 1
                 order[m] = j
             for m in range(1, k):
-                a, b = order[m - 1], order[m]
-                if abs(best_y[b] - best_y[a]) < SAME_MINIMUM and abs(best_x[b] - best_x[a]) < SAME_MINIMUM:
-                    twin[a] = twin[b] = True
+                lower, upper = order[m - 1], order[m]
+                if (abs(best_y[upper] - best_y[lower]) < SAME_MINIMUM
+                        and abs(best_x[upper] - best_x[lower]) < SAME_MINIMUM):
+                    twin[lower] = twin[upper] = True
             for j in range(k):
                 if twin[j]:
                     best_x[j], best_y[j] = network_points[p + j, 0], network_points[p + j, 1]
                     best_values[j, :] = starts[p + j, :_VALUES]
         for j in range(k):
             index[count] = c
-            p_w[count, 0], p_w[count, 1], p_w[count, 2] = best_x[j], best_y[j], -best_values[j, 2]   # eq (9)
-            values[count, :] = best_values[j, :]
-            if not np.isfinite(best_values[j, 5] - best_values[j, 6]):
+            v = best_values[j]                                  # r, r', Q, x_r, y_r, p_z, b, b'
+            p_w[count, 0], p_w[count, 1], p_w[count, 2] = best_x[j], best_y[j], -v[2]   # eq (9)
+            rail_xy[count, 0], rail_xy[count, 1], gap[count] = v[3], v[4], v[5] - v[6]
+            r[count], dr[count], b[count], db[count] = v[0], v[1], v[6], v[7]
+            if not np.isfinite(gap[count]):
                 unusable[c - first] = True                                 # off the wheel or above no rail
             count += 1
         p += k
