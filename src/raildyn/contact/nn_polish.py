@@ -140,12 +140,14 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     for k in range(size):
         if model[8 + k] >= 0.0:
             most = k
-    index = np.empty((last - first) * most, dtype=np.int64)
-    p_w, rail_xy, gap = np.empty((index.size, 3)), np.empty((index.size, 2)), np.empty(index.size)
-    r, dr, b, db = np.empty(index.size), np.empty(index.size), np.empty(index.size), np.empty(index.size)
     unusable = np.zeros(last - first, dtype=np.bool_)
+    counts = np.empty(last - first, dtype=np.int64)
+    total = _counts(first, last, gy, yaw, roll, side, model, classifier, tolerance, counts, unusable)   # step 1
+    index = np.empty(total, dtype=np.int64)
+    p_w, rail_xy, gap = np.empty((total, 3)), np.empty((total, 2)), np.empty(total)
+    r, dr, b, db = np.empty(total), np.empty(total), np.empty(total), np.empty(total)
     # a stage's scratch (_fill_minima has its layout)
-    counts, members = np.empty(STAGE, dtype=np.int64), np.empty(STAGE, dtype=np.int64)
+    members = np.empty(STAGE, dtype=np.int64)
     scaled, outputs = np.empty((size, 3, STAGE)), np.empty((size, 2 * most, STAGE))
     signs, rotations, R = np.empty(STAGE), np.empty((STAGE, 11)), np.empty((3, 3))
     network_points, starts = np.empty((STAGE * most, 2)), np.empty((STAGE * most, _VALUES + 2))
@@ -154,43 +156,32 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     best_values, order, twin = np.empty((most, _VALUES)), np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
     count = 0
     for stage in range(first, last, STAGE):
-        count = _fill_minima(stage, min(last, stage + STAGE), first, gy, yaw, roll, side, model, classifier, tolerance,
-                             steps, offsets, max_step, wheel, rail, r0, count, index, p_w, rail_xy, gap, r, dr, b, db,
-                             unusable, counts,
+        count = _fill_minima(stage, min(last, stage + STAGE), first, gy, yaw, roll, side, model, steps, offsets,
+                             max_step, wheel, rail, r0, count, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts,
                              members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k,
                              best_x, best_y, best_values, order, twin)
     return (index[:count], p_w[:count], rail_xy[:count], gap[:count], r[:count], dr[:count], b[:count], db[:count],
             unusable)
 
 
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _mapped(side, yaw, roll, gy):
+    """A configuration of the wheel ``side`` as the left wheel with alpha >= 0 (training_data's
+    symmetries; then x_w = sx x, y_w = side y): (alpha, beta, Gy) and sx."""
+    mapped_yaw = side * yaw
+    return (abs(mapped_yaw), side * roll, side * gy), -1.0 if mapped_yaw < 0.0 else 1.0
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
-def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel,
-                 rail, r0, count, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts, members, scaled, outputs,
-                 signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values, order, twin):
-    """:func:`network_minima`'s stage of configurations begin..end-1 (of first..): their points
-    written into its outputs (``index`` to ``db``) from row ``count`` on; returns the new number of
-    points. Scratch, per
-    configuration of the stage: its k (0: none), its place among the stage's configurations of
-    that k and the sign of x_w (``counts``, ``members``, ``signs``), its [R2] entries
-    (``rotations``; ``R`` for [R2] itself); per k: the scaled inputs and the network's outputs of
-    its configurations (``scaled``, ``outputs``, by column; ``per_k`` of them, ``hidden`` room
-    for one neuron's values); per point: the network's (x_w, y_w) and the _point_values, r'' and
-    b'' there (``network_points``, ``starts``); per point of one configuration: the polished
-    points and their _point_values, an order and twin flags. All borrowed here."""
-    (gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts,
-     members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values,
-     order, twin) = borrowed((gy, yaw, roll, model, classifier, offsets, wheel, rail, index, p_w, rail_xy, gap, r, dr,
-                              b, db, unusable, counts, members, scaled, outputs, signs, rotations, R, network_points,
-                              starts, hidden, per_k, best_x, best_y, best_values, order, twin))
-    size = int(model[6])
-    per_k[:] = 0
-    for c in range(begin, end):
-        # the left wheel with alpha >= 0 (training_data's symmetries): x_w = sx x, y_w = side y
-        i = c - begin
-        counts[i] = 0
-        mapped_yaw = side * yaw[c]
-        signs[i] = -1.0 if mapped_yaw < 0.0 else 1.0
-        phi = (abs(mapped_yaw), side * roll[c], side * gy[c])
+def _counts(first, last, gy, yaw, roll, side, model, classifier, tolerance, counts, unusable):
+    """Step 1 of configurations first..last-1: their k into ``counts`` (0, and flagged in
+    ``unusable``, outside the trained ranges widened by ``tolerance`` of their spans or for a k
+    without a network); returns the sum of the k."""
+    gy, yaw, roll, model, classifier, counts, unusable = borrowed((gy, yaw, roll, model, classifier, counts, unusable))
+    size, total = int(model[6]), 0
+    for c in range(first, last):
+        phi, _ = _mapped(side, yaw[c], roll[c], gy[c])
+        counts[c - first] = 0
         inside = True
         for d in range(3):
             span = tolerance * (model[3 + d] - model[d])
@@ -198,11 +189,42 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tole
         if not inside:
             unusable[c - first] = True
             continue
-        k = count_at(classifier, phi[0], phi[1], phi[2])                   # step 1
+        k = count_at(classifier, phi[0], phi[1], phi[2])
         if not (k < size and model[8 + k] >= 0.0):
             unusable[c - first] = True
             continue
-        counts[i], members[i] = k, per_k[k]
+        counts[c - first] = k
+        total += k
+    return total
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _fill_minima(begin, end, first, gy, yaw, roll, side, model, steps, offsets, max_step, wheel, rail, r0, count, index,
+                 p_w, rail_xy, gap, r, dr, b, db, unusable, counts, members, scaled, outputs, signs, rotations, R,
+                 network_points, starts, hidden, per_k, best_x, best_y, best_values, order, twin):
+    """:func:`network_minima`'s stage of configurations begin..end-1 (of first..): their points
+    written into its outputs (``index`` to ``db``) from row ``count`` on; returns the new number of
+    points; ``counts``: the configurations' k (:func:`_counts`). Scratch, per configuration of the
+    stage: its place among the stage's configurations of its k and the sign of x_w (``members``,
+    ``signs``), its [R2] entries (``rotations``; ``R`` for [R2] itself); per k: the scaled inputs
+    and the network's outputs of its configurations (``scaled``, ``outputs``, by column; ``per_k``
+    of them, ``hidden`` room for one neuron's values); per point: the network's (x_w, y_w) and
+    the _point_values, r'' and b'' there (``network_points``, ``starts``); per point of one
+    configuration: the polished points and their _point_values, an order and twin flags. All
+    borrowed here."""
+    (gy, yaw, roll, model, offsets, wheel, rail, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts,
+     members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k, best_x, best_y, best_values,
+     order, twin) = borrowed((gy, yaw, roll, model, offsets, wheel, rail, index, p_w, rail_xy, gap, r, dr,
+                              b, db, unusable, counts, members, scaled, outputs, signs, rotations, R, network_points,
+                              starts, hidden, per_k, best_x, best_y, best_values, order, twin))
+    size = int(model[6])
+    per_k[:] = 0
+    for c in range(begin, end):
+        i, k = c - begin, counts[c - first]
+        if k == 0:
+            continue
+        phi, signs[i] = _mapped(side, yaw[c], roll[c], gy[c])
+        members[i] = per_k[k]
         for d in range(3):                                                 # eq (55) scaled to [-1, 1]
             scaled[k, d, per_k[k]] = 2.0 * (phi[d] - model[d]) / (model[3 + d] - model[d]) - 1.0
         per_k[k] += 1
@@ -213,7 +235,7 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tole
     # the stage, then the rail's
     p = 0
     for c in range(begin, end):
-        i, k = c - begin, counts[c - begin]
+        i, k = c - begin, counts[c - first]
         if k == 0:
             continue
         rz_rx_into(yaw[c], roll[c], R)                                     # eq (8)
@@ -229,7 +251,7 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tole
             p += 1
     p = 0
     for c in range(begin, end):
-        for j in range(counts[c - begin]):
+        for j in range(counts[c - first]):
             x, y = network_points[p, 0], network_points[p, 1]
             start, ddr, ddb = _rail_values(rotations[c - begin], gy[c], x, y, r0 + starts[p, 0], starts[p, 1],
                                            starts[p, _VALUES], rail)
@@ -239,7 +261,7 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, classifier, tole
             p += 1
     p = 0
     for c in range(begin, end):
-        k = counts[c - begin]
+        k = counts[c - first]
         for j in range(k):                                                 # step 3
             x, y, s = network_points[p + j, 0], network_points[p + j, 1], starts[p + j]
             start = (s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7])
