@@ -3,24 +3,27 @@ file only, so when a module changes, the copies of its functions compiled into k
 modules stay cached (a kernel of contact/nn_polish.py keeps the classifier look-up it was compiled
 with after contact/classify.py changed: wrong results, or a segmentation fault when a packed
 layout changed). :func:`drop_stale` runs at ``import raildyn``: when the text of any module that
-uses numba (compiled functions, intrinsics) differs from the last import's, every cached kernel of the package is dropped
-(the next calls compile afresh, about a minute)."""
+imports numba (compiled functions, intrinsics) differs from the last import's, every cached kernel
+of the package is dropped (the next calls compile afresh, about a minute)."""
 
 from __future__ import annotations
 
 import hashlib
+import re
 from pathlib import Path
 
 #: the stamp of the kernel sources the cached kernels were compiled from
 _STAMP = "kernel-sources.sha256"
+#: a module that imports numba (its compiled functions, intrinsics or overloads)
+_USES_NUMBA = re.compile(rb"^\s*(from numba\b|import numba\b)", re.MULTILINE)
 
 
 def kernel_sources_digest(root: Path) -> str:
-    """A digest of the names and texts of the modules under ``root`` that use numba."""
+    """A digest of the names and texts of the modules under ``root`` that import numba."""
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
         text = path.read_bytes()
-        if b"numba" in text:
+        if _USES_NUMBA.search(text):
             digest.update(str(path.relative_to(root)).encode() + b"\0" + text)
     return digest.hexdigest()
 
