@@ -43,7 +43,7 @@ _LEVELS = 2
 #: one core's 1 MB L2 cache (at 5 um, 1.7 and 1.0 MB: NN's kernel waited for memory at the first
 #: look-up of every point, and took 15-20 % longer); the quintic's error in f grows as step^6 but
 #: stays below 3e-14 m, and f'' is more accurate than from narrower cells, whose coefficients'
-#: round-off it divides by step^2 (6e-5 against 3e-6 relative at most, S1002)
+#: round-off it divides by step^2 (on S1002 at most 3e-6 relative, with 5 um cells 6e-5)
 STEP = 20e-6
 #: where in each cell the polynomial is checked against the exact function (fractions of its
 #: width): at 20 um the quarter points alone passed a cell of UIC60's whose f' missed by 4e-9
