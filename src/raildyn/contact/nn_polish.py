@@ -154,14 +154,13 @@ def network_minima(first, last, gy, yaw, roll, side, model, classifier, toleranc
     hidden, per_k = np.empty(STAGE), np.empty(size, dtype=np.int64)
     best_x, best_y = np.empty(most), np.empty(most)
     best_values, order, twin = np.empty((most, _VALUES)), np.empty(most, dtype=np.int64), np.empty(most, dtype=np.bool_)
-    count = 0
+    count = 0                                 # the points written so far (total in the end)
     for stage in range(first, last, STAGE):
         count = _fill_minima(stage, min(last, stage + STAGE), first, gy, yaw, roll, side, model, steps, offsets,
                              max_step, wheel, rail, r0, count, index, p_w, rail_xy, gap, r, dr, b, db, unusable, counts,
                              members, scaled, outputs, signs, rotations, R, network_points, starts, hidden, per_k,
                              best_x, best_y, best_values, order, twin)
-    return (index[:count], p_w[:count], rail_xy[:count], gap[:count], r[:count], dr[:count], b[:count], db[:count],
-            unusable)
+    return index, p_w, rail_xy, gap, r, dr, b, db, unusable
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -247,6 +246,7 @@ def _fill_minima(begin, end, first, gy, yaw, roll, side, model, steps, offsets, 
             x = signs[i] * (low_x + 0.5 * (outputs[k, 2 * j, members[i]] + 1.0) * (high_x - low_x))
             y = side * (low_y + 0.5 * (outputs[k, 2 * j + 1, members[i]] + 1.0) * (high_y - low_y))
             network_points[p, 0], network_points[p, 1] = x, y
+            # the wheel's f, r', r'' for now (the next loop puts the _point_values in their place)
             starts[p, 0], starts[p, 1], starts[p, _VALUES] = profile_at(wheel, y)
             p += 1
     p = 0
