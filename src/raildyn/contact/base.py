@@ -361,9 +361,14 @@ def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, r
     gz = config.vertical_position
     return ContactPoints(config.size, *assemble_points(
         0, index.astype(np.int64), wheel, rail_xy, p_v, r, dr, b, db, config.lateral_displacement if gz is None else gz,
-        gz is not None, config.side, np.zeros(config.size, dtype=np.bool_), pair.wheel_table.kernel_arrays(),
-        pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("mean"),
-        pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
+        gz is not None, config.side, np.zeros(config.size, dtype=np.bool_), *surface_arguments(pair)))
+
+
+def surface_arguments(pair: WheelRailPair) -> tuple:
+    """The arguments of point_geometry.write_points' normals and curvatures: the profile tables'
+    arrays for the window means, the curvature window [m] and the profiles' domains [m]."""
+    return (pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays("mean"), CURVATURE_WINDOW,
+            pair.wheel_domain, pair.rail_domain)
 
 
 def vertical_gaps(pair: WheelRailPair, config: Configuration, index, x_w, y_w, rotation=None):

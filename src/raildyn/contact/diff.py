@@ -49,7 +49,7 @@ from .base import Configuration, ContactBackend, ContactPoints, columns, points_
 #: (profiles/table.py STEP; minima moved by up to 6e-10 m, penetrations by 1e-13 m)
 REVISION = 3
 _JOIN_SAMPLES = 7           # samples of F over +-1.5 grid steps around each profile join
-_CHUNK = 512                # the fewest configurations per block of a batch
+CHUNK = 512                 # the fewest configurations per block of a batch (at most: one block)
 _THREADS = min(os.cpu_count() or 1, 4)  # threads sharing the blocks of a large batch
 _BLOCKS_PER_THREAD = 4      # blocks per thread (an uneven share costs at most about a quarter block)
 
@@ -62,18 +62,24 @@ def chunks(n: int, size: int) -> list[slice]:
 def in_blocks(search, n: int) -> list:
     """``search(chunk)`` of consecutive blocks of n configurations, the blocks shared by _THREADS
     threads when there are several (the compiled searches release the GIL): _BLOCKS_PER_THREAD
-    blocks per thread, of at least _CHUNK configurations (fewer calls into the kernels, each of
+    blocks per thread, of at least CHUNK configurations (fewer calls into the kernels, each of
     which takes the GIL to start and to return; NN over 1e5 configurations: 0.66 us per
     configuration with blocks of 512, 0.57 with 12,500)."""
-    if n <= _CHUNK:                               # one block (an online call): no slicing
+    if n <= CHUNK:                                # one block (an online call): no slicing
         return [search(slice(0, n))] if n else []
-    blocks = chunks(n, max(_CHUNK, -(-n // (_BLOCKS_PER_THREAD * _THREADS))))
-    if len(blocks) > 1 and _THREADS > 1:
+    return in_threads(search, chunks(n, max(CHUNK, -(-n // (_BLOCKS_PER_THREAD * _THREADS)))))
+
+
+def in_threads(task, items) -> list:
+    """``task(item)`` of each of ``items``, in order, shared by _THREADS threads when there are
+    several items (the compiled tasks release the GIL)."""
+    items = list(items)
+    if len(items) > 1 and _THREADS > 1:
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(_THREADS) as pool:
-            return list(pool.map(search, blocks))
-    return [search(chunk) for chunk in blocks]
+            return list(pool.map(task, items))
+    return [task(item) for item in items]
 
 
 def running_surface(pair, step: float) -> np.ndarray:

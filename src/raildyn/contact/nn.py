@@ -54,7 +54,9 @@ import numpy as np
 
 from ..errors import OptionError
 from . import nn_polish
-from .base import Configuration, ContactBackend, ContactPoints, diff_points, register, with_diff_seeds
+from .batches import Batch, blocks, inputs
+from .base import (Configuration, ContactBackend, ContactPoints, diff_points, register, surface_arguments,
+                   with_diff_seeds)
 from .cache import pair_fingerprint
 from .classify import CLASSIFIERS, LineClassifier, TransitionClassifier
 from .network import Layout, evaluate_packed, pack
@@ -215,14 +217,10 @@ class NeuralNetwork(ContactBackend):
                                  pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        # each block's points and the DIFF fall-backs' are joined in one copy
-        results = nn_polish.block_results(nn_polish.find_points, nn_polish.inputs(config), self.kernel_arguments,
-                                          config.size)
-        parts = [ContactPoints(config.size, *fields) for *fields, _ in results]
-        fallback = nn_polish.joined(results, -1)
-        if fallback.size:
-            parts.append(diff_points(self.pair, config, fallback, True))
-        return ContactPoints.concatenate(parts, config.size)
+        batch = Batch(nn_polish.find_points, nn_polish.find_minima, config, self.kernel_arguments,
+                      surface_arguments(self.pair))
+        fallback = batch.extra(0)
+        return batch.points([diff_points(self.pair, config, fallback, True)] if fallback.size else [])
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where NN falls
@@ -230,8 +228,7 @@ class NeuralNetwork(ContactBackend):
         own humps)."""
         self.calls += 1
         self.configurations += config.size
-        index, y_w, fallback = nn_polish.blocks(nn_polish.find_seeds, nn_polish.inputs(config), self.kernel_arguments,
-                                                config.size)
+        index, y_w, fallback = blocks(nn_polish.find_seeds, inputs(config), self.kernel_arguments, config.size)
         return with_diff_seeds(self.pair, config, index, y_w, fallback)
 
 

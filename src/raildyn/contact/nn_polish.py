@@ -13,11 +13,10 @@ from numba import njit
 
 from ..borrow import borrowed
 from .classify import count_at
-from .diff import in_blocks
 from .diff_search import difference_derivatives, rotation_entries
 from .network import evaluate_columns
 from ..rotation import rz_rx_into
-from .point_geometry import assemble_points, profile_at
+from .point_geometry import assemble_points, chosen_points, profile_at
 
 #: [m] a Newton step this short ends the polish of a start: Newton's method has converged (the
 #: remaining steps, quadratically convergent, would move the point by about this much), or it
@@ -326,9 +325,22 @@ def find_points(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier,
     networks do not answer (those with a point off the profiles among them), for DIFF."""
     index, p_w, rail_xy, gap, r, dr, b, db, unusable = network_minima(
         first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel, rail, r0)
-    points = assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel,
-                             wheel_mean, rail, rail_mean, r0, window, wheel_domain, rail_domain)
+    points = assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_mean,
+                             rail_mean, window, wheel_domain, rail_domain)
     return points + (np.nonzero(unusable)[0] + first,)
+
+
+@njit(cache=True, nogil=True)
+def find_minima(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, tolerance, steps, offsets, max_step,
+                wheel, wheel_mean, rail, rail_mean, r0, window, wheel_domain, rail_domain):
+    """:func:`find_points` up to the choice of the contact points (batches.Batch's first round;
+    arguments as there): the minima's configurations, p_w, (x_r, y_r), r, r', b, b', the rows of
+    the contact points among them and their penetrations (point_geometry.chosen_points), and the
+    configurations for DIFF."""
+    index, p_w, rail_xy, gap, r, dr, b, db, unusable = network_minima(
+        first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel, rail, r0)
+    chosen, penetration = chosen_points(first, index, rail_xy, gap, db, gz, has_gz, unusable)
+    return index, p_w, rail_xy, r, dr, b, db, chosen, penetration, np.nonzero(unusable)[0] + first
 
 
 @njit(cache=True, nogil=True)
@@ -342,29 +354,3 @@ def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier, 
         first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel, rail, r0)
     seed_index, seed_y = overlapping(first, index, p_w[:, 1].copy(), gap, gz, unusable)
     return seed_index, seed_y, np.nonzero(unusable)[0] + first
-
-
-def block_results(kernel, inputs: tuple, arguments: tuple, n: int) -> list:
-    """``kernel(first, last, *inputs, *arguments)`` (a kernel of this module's kind, returning
-    arrays) of the configurations first..last-1 of n, over the blocks of diff.in_blocks (shared
-    by threads): each block's results, in order (one block at least)."""
-    return in_blocks(lambda chunk: kernel(chunk.start, chunk.stop, *inputs, *arguments), n) or [
-        kernel(0, 0, *inputs, *arguments)]
-
-
-def joined(results: list, field: int) -> np.ndarray:
-    """The array ``field`` of each of :func:`block_results`' blocks, joined (no copy of one)."""
-    return results[0][field] if len(results) == 1 else np.concatenate([result[field] for result in results])
-
-
-def blocks(kernel, inputs: tuple, arguments: tuple, n: int) -> tuple:
-    """:func:`block_results` joined over the blocks."""
-    parts = block_results(kernel, inputs, arguments, n)
-    return parts[0] if len(parts) == 1 else tuple(joined(parts, field) for field in range(len(parts[0])))
-
-
-def inputs(config) -> tuple:
-    """A base.Configuration as the kernels' arguments: Gy, alpha, beta, Gz (Gy where there is
-    none), whether there is a Gz, the side."""
-    gy, gz = config.lateral_displacement, config.vertical_position
-    return gy, config.yaw, config.roll, gy if gz is None else gz, gz is not None, config.side

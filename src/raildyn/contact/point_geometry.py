@@ -37,15 +37,27 @@ def _window_mean(slope_table, y, window, lo, hi):
     return (profile_at(slope_table, b)[1] - profile_at(slope_table, a)[1]) / (b - a)
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _surfaces(wheel_y, rail_y, r, dr, db, wheel_slope, rail_slope, window, wheel_domain, rail_domain):
+    """At a wheel point y_w and the rail point y_r below it [m], with r, r' and b' there: the rail
+    normal's (y, z) (eq 17), the wheel's curvatures (circumferential 1/(r sqrt(1 + r'^2)),
+    meridian -r''/(1 + r'^2)^1.5) and the rail's meridian one -b''/(1 + b'^2)^1.5 [1/m] with the
+    window means of r'' and b'' (``wheel_slope``, ``rail_slope``: the tables' kernel_arrays("mean"))."""
+    ddr = _window_mean(wheel_slope, wheel_y, window, wheel_domain[0], wheel_domain[1])
+    ddb = _window_mean(rail_slope, rail_y, window, rail_domain[0], rail_domain[1])
+    slope = np.sqrt(1.0 + db**2)
+    wheel_slope_here = np.sqrt(1.0 + dr**2)
+    return (-db / slope, 1.0 / slope, 1.0 / (r * wheel_slope_here), -ddr / wheel_slope_here**3,
+            -ddb / slope**3)
+
+
 @njit(cache=True, nogil=True)
 def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope,
                    r0, window, wheel_domain, rail_domain):
     """For k points at wheel coordinates y_w and rail coordinates y_r (k,) [m]: r, r', b, b' (the
     ``given`` ones, or from the tables ``wheel`` and ``rail`` with r = r0 + f), the rail normal
-    (k, 3) of eq (17), the wheel's curvatures (k, 2) (circumferential 1/(r sqrt(1 + r'^2)),
-    meridian -r''/(1 + r'^2)^1.5) and the rail's (k, 2) (0, -b''/(1 + b'^2)^1.5) with the window
-    means of r'' and b'' (``wheel_slope``, ``rail_slope``: the tables' arrays for those, their
-    kernel_arrays("mean")), convex towards the other body positive [1/m]."""
+    (k, 3) of eq (17), the wheel's curvatures (k, 2) and the rail's (k, 2) (0 and the meridian
+    one) of :func:`_surfaces`, convex towards the other body positive [1/m]."""
     wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope = borrowed(
         (wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope))
     k = wheel_y.size
@@ -58,14 +70,9 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
             f, dr[i], _ = profile_at(wheel, wheel_y[i])
             r[i] = r0 + f
             b[i], db[i], _ = profile_at(rail, rail_y[i])
-        ddr = _window_mean(wheel_slope, wheel_y[i], window, wheel_domain[0], wheel_domain[1])
-        ddb = _window_mean(rail_slope, rail_y[i], window, rail_domain[0], rail_domain[1])
-        slope = np.sqrt(1.0 + db[i] ** 2)
-        normal[i, 1], normal[i, 2] = -db[i] / slope, 1.0 / slope                     # eq (17)
-        wheel_slope_i = np.sqrt(1.0 + dr[i] ** 2)
-        wheel_curvature[i, 0] = 1.0 / (r[i] * wheel_slope_i)
-        wheel_curvature[i, 1] = -ddr / wheel_slope_i**3
-        rail_curvature[i, 1] = -ddb / slope**3
+        (normal[i, 1], normal[i, 2], wheel_curvature[i, 0], wheel_curvature[i, 1],
+         rail_curvature[i, 1]) = _surfaces(wheel_y[i], rail_y[i], r[i], dr[i], db[i], wheel_slope, rail_slope, window,
+                                           wheel_domain, rail_domain)
     return r, dr, b, db, normal, wheel_curvature, rail_curvature
 
 
@@ -130,18 +137,34 @@ def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable
     rail_curvature), each configuration's points in the order of |y_r|; the tables' kernel arrays
     and the curvature window as for :func:`point_geometry`."""
     p_w, rail_xy, gap, r, dr, b, db = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
-    return assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel,
-                           wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+    return assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_slope,
+                           rail_slope, window, wheel_domain, rail_domain)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel, wheel_slope,
-                    rail, rail_slope, r0, window, wheel_domain, rail_domain):
+def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_slope,
+                    rail_slope, window, wheel_domain, rail_domain):
     """The contact points of :func:`contact_points` from the wheel points p_w (m, 3), the rail
     points' (x_r, y_r) (m, 2), the vertical gaps p_v = D with Gz = 0 (m,) and r, r', b, b' (m,)
-    there (:func:`vertical_gaps`) of configurations ``index`` (m,) (increasing); the other
-    arguments as there."""
-    index, p_w, rail_xy, gap, db, gz, unusable = borrowed((index, p_w, rail_xy, gap, db, gz, unusable))
+    there (:func:`vertical_gaps`) of configurations ``index`` (m,) (increasing): :func:`chosen_points`,
+    then :func:`write_points` into new arrays; the other arguments as there."""
+    chosen, penetration = chosen_points(first, index, rail_xy, gap, db, gz, has_gz, unusable)
+    count = chosen.size
+    out = (np.empty(count, dtype=np.int64), np.empty((count, 3)), np.empty((count, 3)), np.empty(count),
+           np.empty(count), np.empty(count), np.empty((count, 3)), np.empty((count, 2)), np.empty((count, 2)))
+    write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_slope, rail_slope, window,
+                 wheel_domain, rail_domain, 0, np.empty(0, dtype=np.int64), out)
+    return out
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def chosen_points(first, index, rail_xy, gap, db, gz, has_gz, unusable):
+    """Which of the minima (m,) of configurations ``index`` (increasing) with rail points' (x_r,
+    y_r) ``rail_xy`` (m, 2), vertical gaps ``gap`` (Gz = 0) and rail slopes ``db`` (m,) are
+    contact points, as :func:`contact_points` says (configurations flagged in ``unusable`` have
+    none), each configuration's in the order of |y_r|: their rows (count,) and penetrations
+    (count,) [m] (eqs 50-54)."""
+    index, rail_xy, gap, db, gz, unusable = borrowed((index, rail_xy, gap, db, gz, unusable))
     m = index.size
     chosen = np.empty(m, dtype=np.int64)
     penetration = np.empty(m)
@@ -171,21 +194,33 @@ def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, s
                 chosen[slot], penetration[slot] = q, depth
                 count += 1
         p = end
-    config = np.empty(count, dtype=np.int64)
-    wheel_point, rail_point = np.empty((count, 3)), np.empty((count, 3))
-    angle = np.empty(count)
-    given = np.empty((4, count))                                            # r, r', b, b'
-    for i in range(count):
+    return chosen[:count], penetration[:count]
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_slope, rail_slope, window,
+                 wheel_domain, rail_domain, row, skipped, out):
+    """The fields of ContactPoints (config, wheel, rail, penetration, contact_angle, rolling_radius,
+    normal, wheel_curvature, rail_curvature: ``out``, arrays of the whole set) of the contact
+    points ``chosen`` with ``penetration`` [m] (:func:`chosen_points`) of the minima of
+    :func:`assemble_points`: point i of them into row ``row`` + i + the number of entries of
+    ``skipped`` (sorted configuration indices: the rows left to another method's points) below its
+    configuration. The window means as for :func:`point_geometry`."""
+    (index, p_w, rail_xy, r, dr, b, db, chosen, penetration, wheel_slope, rail_slope, skipped) = borrowed(
+        (index, p_w, rail_xy, r, dr, b, db, chosen, penetration, wheel_slope, rail_slope, skipped))
+    config, wheel_point, rail_point, depth, angle, radius, normal, wheel_curvature, rail_curvature = out
+    passed = 0
+    for i in range(chosen.size):
         q = chosen[i]
-        config[i] = index[q]
-        wheel_point[i, 0], wheel_point[i, 1], wheel_point[i, 2] = p_w[q, 0], p_w[q, 1], p_w[q, 2]
-        rail_point[i, 0], rail_point[i, 1], rail_point[i, 2] = rail_xy[q, 0], rail_xy[q, 1], b[q]
-        given[0, i], given[1, i], given[2, i], given[3, i] = r[q], dr[q], b[q], db[q]
-        angle[i] = np.arctan(side * db[q])
-    radius, _, _, _, normal, wheel_curvature, rail_curvature = point_geometry(
-        wheel_point[:, 1].copy(), rail_point[:, 1].copy(), True, given[0], given[1], given[2], given[3], wheel,
-        wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
-    return (config, wheel_point, rail_point, penetration[:count].copy(), angle, radius, normal, wheel_curvature,
-            rail_curvature)
-
-
+        c = index[q]
+        while passed < skipped.size and skipped[passed] < c:
+            passed += 1
+        o = row + i + passed
+        config[o] = c
+        wheel_point[o, 0], wheel_point[o, 1], wheel_point[o, 2] = p_w[q, 0], p_w[q, 1], p_w[q, 2]
+        rail_point[o, 0], rail_point[o, 1], rail_point[o, 2] = rail_xy[q, 0], rail_xy[q, 1], b[q]
+        depth[o], angle[o], radius[o] = penetration[i], np.arctan(side * db[q]), r[q]
+        normal[o, 0], rail_curvature[o, 0] = 0.0, 0.0
+        (normal[o, 1], normal[o, 2], wheel_curvature[o, 0], wheel_curvature[o, 1],
+         rail_curvature[o, 1]) = _surfaces(p_w[q, 1], rail_xy[q, 1], r[q], dr[q], db[q], wheel_slope, rail_slope,
+                                           window, wheel_domain, rail_domain)

@@ -60,8 +60,9 @@ from numba import njit
 
 from ..borrow import borrowed
 from . import nn_polish, point_geometry
-from .base import (Configuration, ContactBackend, ContactPoints, backend_for, diff_points, register, vertical_gaps,
-                   with_diff_seeds)
+from .base import (Configuration, ContactBackend, ContactPoints, backend_for, diff_points, register,
+                   surface_arguments, vertical_gaps, with_diff_seeds)
+from .batches import Batch, blocks, inputs
 from .cache import cached_arrays
 from .diff import chunks
 from .diff_search import configuration_minima, grow, rotation_entries
@@ -252,23 +253,19 @@ class Table(ContactBackend):
 
     # ------------------------------------------------------------------ lookup
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        # each block's points and DIFF's are joined in one copy
-        results = nn_polish.block_results(find_points, nn_polish.inputs(config), self.kernel_arguments, config.size)
-        parts = [ContactPoints(config.size, *fields) for *fields, _, _, _ in results]
-        off_profiles, outside = nn_polish.joined(results, -3), nn_polish.joined(results, -2)
-        self._count(config.size, sum(result[-1].size for result in results), off_profiles, outside)
-        for subset, marked in ((off_profiles, False), (outside, True)):
-            if subset.size:
-                parts.append(diff_points(self.pair, config, subset, marked))
-        return ContactPoints.concatenate(parts, config.size)
+        batch = Batch(find_points, find_minima, config, self.kernel_arguments, surface_arguments(self.pair))
+        off_profiles, outside = batch.extra(0), batch.extra(1)
+        self._count(config.size, batch.extra(2).size, off_profiles, outside)
+        return batch.points([diff_points(self.pair, config, subset, marked)
+                             for subset, marked in ((off_profiles, False), (outside, True)) if subset.size])
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where the table
         hands a configuration to it, without assembling their contact points."""
         self.calls += 1
         self.configurations += config.size
-        index, y_w, off_profiles, outside, transition = nn_polish.blocks(find_seeds, nn_polish.inputs(config),
-                                                                         self.kernel_arguments, config.size)
+        index, y_w, off_profiles, outside, transition = blocks(find_seeds, inputs(config), self.kernel_arguments,
+                                                               config.size)
         self._count(config.size, transition.size, off_profiles, outside)
         return with_diff_seeds(self.pair, config, index, y_w, off_profiles, outside)
 
@@ -413,16 +410,37 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
 def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
                 window, wheel_domain, rail_domain):
     """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
-    ``has_gz``, Gz; nn_polish.inputs): :func:`table_minima`, then point_geometry.contact_points.
-    Returns the fields of ContactPoints, then the configurations for DIFF inside the table (the
-    rare ones with a point off the profiles) and outside it, and those answered here in transition
-    cells (the three sets are disjoint, so that each configuration is counted once)."""
+    ``has_gz``, Gz; batches.inputs): :func:`table_minima`, then point_geometry.contact_points.
+    Returns the fields of ContactPoints, then :func:`_handed`'s sets."""
     index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
     unusable = handed == 2
     points = point_geometry.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
                                            wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
-    return points + (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
-                     np.nonzero(~unusable & (handed == 1))[0] + first)
+    return points + _handed(first, unusable, handed)
+
+
+@njit(cache=True, nogil=True)
+def find_minima(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
+                window, wheel_domain, rail_domain):
+    """:func:`find_points` up to the choice of the contact points (batches.Batch's first round;
+    arguments as there): the minima's configurations, p_w, (x_r, y_r), r, r', b, b', the rows of
+    the contact points among them and their penetrations (point_geometry.chosen_points), then
+    :func:`_handed`'s sets."""
+    index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
+    unusable = handed == 2
+    p_w, rail_xy, gap, r, dr, b, db = point_geometry.gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
+    chosen, penetration = point_geometry.chosen_points(first, index, rail_xy, gap, db, gz, has_gz, unusable)
+    return (index, p_w, rail_xy, r, dr, b, db, chosen, penetration) + _handed(first, unusable, handed)
+
+
+@njit(cache=True, nogil=True)
+def _handed(first, unusable, handed):
+    """The configurations for DIFF inside the table (the rare ones with a point off the profiles:
+    flagged in ``unusable`` by point_geometry.gaps) and outside it, and those answered in
+    transition cells (:func:`table_minima`'s ``handed``; the three sets are disjoint, so that each
+    configuration is counted once)."""
+    return (np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
+            np.nonzero(~unusable & (handed == 1))[0] + first)
 
 
 @njit(cache=True, nogil=True)
@@ -435,5 +453,4 @@ def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, search, whee
     unusable = handed == 2
     gap = point_geometry.gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)[2]
     seed_index, seed_y = nn_polish.overlapping(first, index, y, gap, gz, unusable)
-    return (seed_index, seed_y, np.nonzero(unusable & (handed != 2))[0] + first, np.nonzero(handed == 2)[0] + first,
-            np.nonzero(~unusable & (handed == 1))[0] + first)
+    return (seed_index, seed_y) + _handed(first, unusable, handed)

@@ -8,7 +8,7 @@ large batch against one configuration at a time."""
 import numpy as np
 import pytest
 
-from raildyn.contact import WheelRailPair, backend_for, nn_polish, point_geometry
+from raildyn.contact import WheelRailPair, backend_for, batches, nn_polish, point_geometry
 from raildyn.contact.base import make_configuration, points_from_minima, rotation_matrix
 from raildyn.contact.classify import LineClassifier
 from raildyn.contact.diff_search import rotation_entries
@@ -98,7 +98,7 @@ def test_contact_points_are_base_points_from_minima(side, pressed):
     keep = index != 7
     reference = points_from_minima(PAIR, config, index[keep], x[keep], y[keep])
     unusable = np.zeros(gy.size, dtype=bool)
-    inputs = nn_polish.inputs(config)
+    inputs = batches.inputs(config)
     got = point_geometry.contact_points(0, index, x, y, *inputs, unusable, *_kernel_tables(PAIR))
     assert unusable[7] and unusable.sum() == 1
     for name, value in zip(FIELDS, got):
@@ -155,15 +155,25 @@ def test_network_minima_carry_the_gaps_of_their_points(steps):
 
 
 def test_large_batches_equal_one_configuration_at_a_time():
-    """The threaded blocks of a large batch (nn_polish.blocks) give each configuration's points as
-    a call with that configuration alone, for NN and TABLE (fallbacks included: 1/20 has k = 4)."""
+    """The threaded blocks of a large batch (batches.Batch: two rounds, written into one set of
+    arrays) give each configuration's points as a call with that configuration alone, for NN and
+    TABLE, free and pressed in (Gz given: only the overlapping points), with DIFF's points of the
+    configurations handed to it in their places (1/20 has k = 4; the first 20 lie beyond the
+    ranges)."""
     pair = WheelRailPair(laying_angle=1 / 20)
     gy, yaw, roll = table_9_sample(1500, seed=9)
+    gy[:20] = 0.03
     for method in ("NN", "TABLE"):
         backend = backend_for(method, pair)
-        batch = backend.find(gy, yaw, roll)
-        for i in range(0, 1500, 37):
-            alone = backend.find(gy[i], yaw[i], roll[i])
-            mine = batch.config == i
-            assert np.array_equal(alone.wheel, batch.wheel[mine]) and np.array_equal(alone.normal, batch.normal[mine])
-            assert np.array_equal(alone.fallback, batch.fallback[mine])
+        free = backend.find(gy, yaw, roll)
+        gz = touching_height(free, yaw, roll) - np.random.default_rng(4).uniform(-0.05 * MM, 0.3 * MM, gy.size)
+        pressed = backend.find(gy, yaw, roll, gz)
+        assert pressed.size < free.size and free.fallback.sum() >= 20 and pressed.fallback.sum() > 0
+        for batch, height in ((free, None), (pressed, gz)):
+            assert np.all(np.diff(batch.config) >= 0)
+            for i in list(range(0, 1500, 37)) + list(np.unique(batch.config[batch.fallback])[::3]):
+                alone = backend.find(gy[i], yaw[i], roll[i], None if height is None else height[i])
+                mine = batch.config == i
+                for name in ("wheel", "rail", "penetration", "normal", "wheel_curvature", "rail_curvature",
+                             "fallback"):
+                    assert np.array_equal(getattr(alone, name), getattr(batch, name)[mine]), (method, i, name)

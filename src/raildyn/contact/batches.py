@@ -1,0 +1,95 @@
+"""The compiled backends' (NN, TABLE) batches: their kernels over blocks of configurations on
+threads (diff.in_blocks), and the contact points of all blocks in one set of arrays.
+
+One block (an online call, n <= diff.CHUNK) is answered by one kernel call that returns the
+fields of ContactPoints. A large batch runs in two rounds on the threads, so that no block's
+points are copied once more into the joined arrays (over 1e5 configurations that copy took a
+sixth of NN's batched time): first each block's minima and which of them are contact points
+(point_geometry.chosen_points); then, the counts known, one set of arrays is allocated and each
+block writes its points into its own rows (point_geometry.write_points), leaving the rows of the
+configurations a backend hands to DIFF, whose points are put in last.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .base import ContactPoints
+from .diff import CHUNK, in_blocks, in_threads
+from .point_geometry import write_points
+
+#: a block's leading fields from a "minima" kernel: the minima's configurations, p_w, (x_r, y_r),
+#: r, r', b, b', the rows of the contact points among them and their penetrations
+_STATE = 9
+
+
+def inputs(config) -> tuple:
+    """A base.Configuration as the kernels' arguments: Gy, alpha, beta, Gz (Gy where there is
+    none), whether there is a Gz, the side."""
+    gy, gz = config.lateral_displacement, config.vertical_position
+    return gy, config.yaw, config.roll, gy if gz is None else gz, gz is not None, config.side
+
+
+def block_results(kernel, inputs: tuple, arguments: tuple, n: int) -> list:
+    """``kernel(first, last, *inputs, *arguments)`` (a kernel returning arrays) of the
+    configurations first..last-1 of n, over the blocks of diff.in_blocks (shared by threads): each
+    block's results, in order (one block at least)."""
+    return in_blocks(lambda chunk: kernel(chunk.start, chunk.stop, *inputs, *arguments), n) or [
+        kernel(0, 0, *inputs, *arguments)]
+
+
+def joined(results: list, field: int) -> np.ndarray:
+    """The array ``field`` of each of :func:`block_results`' blocks, joined (no copy of one)."""
+    return results[0][field] if len(results) == 1 else np.concatenate([result[field] for result in results])
+
+
+def blocks(kernel, inputs: tuple, arguments: tuple, n: int) -> tuple:
+    """:func:`block_results` joined over the blocks."""
+    parts = block_results(kernel, inputs, arguments, n)
+    return parts[0] if len(parts) == 1 else tuple(joined(parts, field) for field in range(len(parts[0])))
+
+
+class Batch:
+    """A compiled backend's answer to the n configurations of ``config``: ``points_kernel``
+    (returning the 9 fields of ContactPoints, then its extras: index arrays of configurations)
+    for one block, else ``minima_kernel`` (returning _STATE arrays, then the same extras) per block;
+    both called as ``kernel(first, last, *inputs(config), *arguments)``. ``geometry``: the window
+    means' tables, the curvature window and the domains (point_geometry.write_points')."""
+
+    def __init__(self, points_kernel, minima_kernel, config, arguments: tuple, geometry: tuple):
+        self.n, self.side, self.geometry = config.size, config.side, geometry
+        self.written = self.n > CHUNK
+        self.results = block_results(minima_kernel if self.written else points_kernel, inputs(config), arguments,
+                                     self.n)
+
+    def extra(self, number: int) -> np.ndarray:
+        """The kernels' extra array ``number`` (0 for the first after the fields), joined over the
+        blocks."""
+        return joined(self.results, _STATE + number)
+
+    def points(self, handed: list) -> ContactPoints:
+        """The contact points of all configurations: the blocks' and those of ``handed`` (the
+        ContactPoints of the configurations the kernels did not answer, from DIFF)."""
+        handed = [part for part in handed if part.size]
+        if not self.written:
+            return ContactPoints.concatenate([ContactPoints(self.n, *self.results[0][:_STATE])] + handed, self.n)
+        other = ContactPoints.concatenate(handed, self.n) if handed else None
+        counts = [result[7].size for result in self.results]
+        rows = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int)
+        total = sum(counts) + (0 if other is None else other.size)
+        out = (np.empty(total, dtype=np.int64), np.empty((total, 3)), np.empty((total, 3)), np.empty(total),
+               np.empty(total), np.empty(total), np.empty((total, 3)), np.empty((total, 2)), np.empty((total, 2)))
+        skipped = np.empty(0, dtype=np.int64) if other is None else other.config.astype(np.int64)
+        in_threads(lambda b: write_points(*self.results[b][:_STATE], self.side, *self.geometry, int(rows[b]), skipped,
+                                          out), range(len(self.results)))
+        fallback = np.zeros(total, dtype=bool)
+        if other is not None:
+            # each of DIFF's points goes after the blocks' points of lower configurations
+            below = sum(np.searchsorted(result[0][result[7]], other.config) for result in self.results)
+            place = np.arange(other.size) + below
+            fields = (other.config, other.wheel, other.rail, other.penetration, other.contact_angle,
+                      other.rolling_radius, other.normal, other.wheel_curvature, other.rail_curvature)
+            for array, values in zip(out, fields):
+                array[place] = values
+            fallback[place] = other.fallback
+        return ContactPoints(self.n, *out, fallback)
