@@ -8,7 +8,7 @@ symmetries of :mod:`~raildyn.contact.training_data`):
    scaled to [-1, 1]) gives the k minima as wheel-frame points (x_w, y_w);
 3. (beyond the paper; option ``newton_steps``, default 5) each predicted point is polished by
    at most that many Newton steps on grad D = 0 (eq 36) with the exact gradient and Hessian of D
-   (eq 37), fewer once a step is below 1e-12 m, retried from y_w +- 2.5 mm where that fails, and
+   (eq 37), fewer once a step is below 1e-10 m, retried from y_w +- 2.5 mm where that fails, and
    kept only if it ends at a better point where the Hessian is positive definite (eq 38), within
    6 mm of the network's point, not on the minimum another point of its configuration went to
    (:func:`~raildyn.contact.nn_polish.polish`: of the starts, the one ending with the smallest

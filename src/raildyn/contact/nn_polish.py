@@ -18,11 +18,12 @@ from .network import evaluate_columns
 from ..rotation import rz_rx_into
 from .point_geometry import assemble_points, chosen_points, profile_at
 
-#: [m] a Newton step this short ends the polish of a start: Newton's method has converged (the
-#: remaining steps, quadratically convergent, would move the point by about this much), or it
-#: makes no step (no minimum there). Measured on the 1e5 Table 9 configurations at 1/40: 3.6
-#: evaluations of D's derivatives per point instead of 5.6 (5 steps)
-STEP_TOLERANCE = 1e-12
+#: [m] a Newton step this short ends the polish of a start, without being taken: Newton's method
+#: has converged (the point is within about this much of the minimum; its penetration, D being
+#: stationary there, within about |H| (1e-10 m)^2 ~ 1e-18 m), or it makes no step (no minimum
+#: there). Evaluations of D's derivatives per point on 5000 Table 9 configurations: 3.24 (1/40)
+#: and 3.22 (1/20) with 1e-10 m, 3.58 and 3.46 with 1e-12 m, 5.6 with no tolerance (5 steps)
+STEP_TOLERANCE = 1e-10
 #: [m] two polished points of a configuration closer than this in x_w and y_w went to the same
 #: minimum (the twin check)
 SAME_MINIMUM = 1e-7
