@@ -365,9 +365,9 @@ def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, r
 
 
 def surface_arguments(pair: WheelRailPair) -> tuple:
-    """The arguments of point_geometry.write_points' normals and curvatures: the profile tables'
-    arrays for the window means, the curvature window [m] and the profiles' domains [m]."""
-    return (pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays("mean"), CURVATURE_WINDOW,
+    """The arguments of point_geometry.write_points' normals and curvatures: the arrays of the
+    window means (pair.window_means), the curvature window [m] and the profiles' domains [m]."""
+    return (pair.window_means("wheel"), pair.window_means("rail"), CURVATURE_WINDOW,
             pair.wheel_domain, pair.rail_domain)
 
 
@@ -405,8 +405,8 @@ def make_points(pair: WheelRailPair, config: Configuration, index, wheel, rail_x
     r, dr, b, db, normal, wheel_curvature, rail_curvature = point_geometry(
         np.ascontiguousarray(wheel[:, 1]), np.ascontiguousarray(rail_xy[:, 1]), profiles is not None,
         *((empty,) * 4 if profiles is None else (np.ascontiguousarray(value, dtype=float) for value in profiles)),
-        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
-        pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
+        pair.wheel_table.kernel_arrays(), pair.window_means("wheel"), pair.rail_table.kernel_arrays(),
+        pair.window_means("rail"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
         pair.rail_domain)
     rail = columns(rail_xy[:, 0], rail_xy[:, 1], b)
     points = ContactPoints(

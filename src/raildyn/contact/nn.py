@@ -212,8 +212,8 @@ class NeuralNetwork(ContactBackend):
         # same cells as for b' alone)
         self.kernel_arguments = (self.model.kernel_array(), self.classifier.kernel_array(), _RANGE_TOLERANCE,
                                  int(steps), np.array([0.0, -_RESTART_OFFSET, _RESTART_OFFSET]), _MAX_NEWTON_STEP,
-                                 pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"),
-                                 pair.rail_table.kernel_arrays(), pair.rail_table.kernel_arrays("mean"),
+                                 pair.wheel_table.kernel_arrays(), pair.window_means("wheel"),
+                                 pair.rail_table.kernel_arrays(), pair.window_means("rail"),
                                  pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:

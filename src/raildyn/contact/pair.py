@@ -40,6 +40,7 @@ from scipy.optimize import brentq
 from ..errors import OptionError
 from ..profiles import Profile, load_rail, load_wheel
 from ..profiles.table import HermiteTable
+from .window import window_mean_table
 
 #: U'(u) below this is treated as the end of the rail's domain in y_r (|b'| > about 100)
 _MIN_DU = 1.0e-2
@@ -93,6 +94,7 @@ class WheelRailPair:
         self._place_rail()
         lo, hi = self.wheel_domain
         self.wheel_table = HermiteTable(self._wheel_offset, [lo, *self.wheel_breakpoints, hi])
+        self._window_tables: dict = {}
 
     # ----------------------------------------------------------------- wheel, eq (9)
     def wheel_radius(self, y_w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -213,6 +215,19 @@ class WheelRailPair:
         including the parts outside b's domain (e.g. a vertical flank): for drawing and gauging."""
         U, Z, _, _, _ = self._rotated(np.asarray(u, dtype=float))
         return self._y_of_U(U), Z - self._z_top
+
+    def window_means(self, part: str) -> tuple:
+        """What compiled code reads the means of r'' (``part`` "wheel") or b'' ("rail") over
+        +-CURVATURE_WINDOW from (point_geometry's _window_mean): the table of the means on the
+        left side (contact/window.py; built at the first call, about 0.3 s) and the profile
+        table's f' (its "mean" kind) for where that table does not hold them."""
+        if part not in self._window_tables:
+            exact, table, breakpoints, (lo, hi) = {
+                "wheel": (self._wheel_offset, self.wheel_table, self.wheel_breakpoints, self.wheel_domain),
+                "rail": (self._rail_left, self.rail_table, self.rail_breakpoints, self.rail_domain)}[part]
+            means = window_mean_table(exact, table, breakpoints, lo, hi, CURVATURE_WINDOW)
+            self._window_tables[part] = (means, (means.kernel_arrays("value"), table.kernel_arrays("mean")))
+        return self._window_tables[part][1]
 
     def __repr__(self) -> str:
         return (

@@ -81,13 +81,13 @@ def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
     return ContactPoints(config.size, *contacts(
         config.rotation(), config.lateral_displacement, config.vertical_position, config.side,
         np.ascontiguousarray(index, dtype=np.int64), np.ascontiguousarray(y_w, dtype=float), lo, hi,
-        pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
-        pair.rail_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays("value"), pair.nominal_radius,
+        pair.wheel_table.kernel_arrays(), pair.window_means("wheel"), pair.rail_table.kernel_arrays(),
+        pair.window_means("rail"), pair.rail_table.kernel_arrays("value"), pair.nominal_radius,
         CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_slope, rail, rail_slope, rail_surface, r0, window,
+def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_mean, rail, rail_mean, rail_surface, r0, window,
              wheel_domain, rail_domain):
     """:func:`region_contacts` for configurations with rotations R (n, 3, 3), Gy and Gz (n,) [m] on
     one side (+1 left, -1 right) whose wheel spans [lo, hi] [m], the points' configurations
@@ -113,7 +113,7 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_slope, rail, rail
     kept = kept[np.argsort(np.abs(rail_xy[kept, 1]), kind="mergesort")]
     kept = kept[np.argsort(config[kept], kind="mergesort")]
     normal, wheel_curvature, rail_curvature = point_geometry(
-        y[kept], rail_xy[kept, 1], True, r[kept], dr[kept], b[kept], db[kept], wheel, wheel_slope, rail, rail_slope, r0,
+        y[kept], rail_xy[kept, 1], True, r[kept], dr[kept], b[kept], db[kept], wheel, wheel_mean, rail, rail_mean, r0,
         window, wheel_domain, rail_domain)[4:]
     rail_point = np.empty((kept.size, 3))
     rail_point[:, :2], rail_point[:, 2] = rail_xy[kept], b[kept]

@@ -5,7 +5,8 @@ At a wheel point y_w and the rail point y_r below it (eq 35): the radius r and s
 height b and slope b' (the profile tables, with their exact fallback), the rail normal of eq (17),
 and the lateral curvatures of the Hertz contact as the means of r'' and b'' over +-w about the
 point (w = pair.CURVATURE_WINDOW, cut to the profile's domain: (f'(y + w) - f'(y - w)) / 2w),
-so that they are continuous across the joins of the profiles' arcs (base.make_points says why).
+so that they are continuous across the joins of the profiles' arcs (base.make_points says why);
+the means are read from their own tables (contact/window.py).
 """
 
 from __future__ import annotations
@@ -29,22 +30,27 @@ def profile_at(table, y):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _window_mean(slope_table, y, window, lo, hi):
-    """The mean of f'' over [|y| - w, |y| + w] cut to [lo, hi] (the left side's domain) of a
-    left-side table (f'' is even): (f'(b) - f'(a)) / (b - a)."""
+def _window_mean(mean, y, window, lo, hi):
+    """The mean of f'' over [|y| - w, |y| + w] cut to [lo, hi] (the left side's domain; f'' is
+    even): read from the table of the means where it holds them, else (f'(b) - f'(a)) / (b - a)
+    from the profile table's f'; ``mean``: pair.window_means' (both tables' arrays)."""
+    means, slopes = mean
     u = abs(y)
-    a, b = max(u - window, lo), min(u + window, hi)
-    return (profile_at(slope_table, b)[1] - profile_at(slope_table, a)[1]) / (b - a)
+    g, _, _, flagged = table_point(u, means)
+    if flagged or not g == g:                   # a cell it misses, or outside it
+        a, b = max(u - window, lo), min(u + window, hi)
+        g = (profile_at(slopes, b)[1] - profile_at(slopes, a)[1]) / (b - a)
+    return g
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _surfaces(wheel_y, rail_y, r, dr, db, wheel_slope, rail_slope, window, wheel_domain, rail_domain):
+def _surfaces(wheel_y, rail_y, r, dr, db, wheel_mean, rail_mean, window, wheel_domain, rail_domain):
     """At a wheel point y_w and the rail point y_r below it [m], with r, r' and b' there: the rail
     normal's (y, z) (eq 17), the wheel's curvatures (circumferential 1/(r sqrt(1 + r'^2)),
     meridian -r''/(1 + r'^2)^1.5) and the rail's meridian one -b''/(1 + b'^2)^1.5 [1/m] with the
-    window means of r'' and b'' (``wheel_slope``, ``rail_slope``: the tables' kernel_arrays("mean"))."""
-    ddr = _window_mean(wheel_slope, wheel_y, window, wheel_domain[0], wheel_domain[1])
-    ddb = _window_mean(rail_slope, rail_y, window, rail_domain[0], rail_domain[1])
+    window means of r'' and b'' (``wheel_mean``, ``rail_mean``: pair.window_means')."""
+    ddr = _window_mean(wheel_mean, wheel_y, window, wheel_domain[0], wheel_domain[1])
+    ddb = _window_mean(rail_mean, rail_y, window, rail_domain[0], rail_domain[1])
     slope = np.sqrt(1.0 + db**2)
     wheel_slope_here = np.sqrt(1.0 + dr**2)
     return (-db / slope, 1.0 / slope, 1.0 / (r * wheel_slope_here), -ddr / wheel_slope_here**3,
@@ -52,14 +58,14 @@ def _surfaces(wheel_y, rail_y, r, dr, db, wheel_slope, rail_slope, window, wheel
 
 
 @njit(cache=True, nogil=True)
-def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope,
+def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given, wheel, wheel_mean, rail, rail_mean,
                    r0, window, wheel_domain, rail_domain):
     """For k points at wheel coordinates y_w and rail coordinates y_r (k,) [m]: r, r', b, b' (the
     ``given`` ones, or from the tables ``wheel`` and ``rail`` with r = r0 + f), the rail normal
     (k, 3) of eq (17), the wheel's curvatures (k, 2) and the rail's (k, 2) (0 and the meridian
     one) of :func:`_surfaces`, convex towards the other body positive [1/m]."""
-    wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope = borrowed(
-        (wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_slope, rail, rail_slope))
+    wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_mean, rail, rail_mean = borrowed(
+        (wheel_y, rail_y, r_given, dr_given, b_given, db_given, wheel, wheel_mean, rail, rail_mean))
     k = wheel_y.size
     r, dr, b, db = np.empty(k), np.empty(k), np.empty(k), np.empty(k)
     normal, wheel_curvature, rail_curvature = np.zeros((k, 3)), np.empty((k, 2)), np.zeros((k, 2))
@@ -71,7 +77,7 @@ def point_geometry(wheel_y, rail_y, given, r_given, dr_given, b_given, db_given,
             r[i] = r0 + f
             b[i], db[i], _ = profile_at(rail, rail_y[i])
         (normal[i, 1], normal[i, 2], wheel_curvature[i, 0], wheel_curvature[i, 1],
-         rail_curvature[i, 1]) = _surfaces(wheel_y[i], rail_y[i], r[i], dr[i], db[i], wheel_slope, rail_slope, window,
+         rail_curvature[i, 1]) = _surfaces(wheel_y[i], rail_y[i], r[i], dr[i], db[i], wheel_mean, rail_mean, window,
                                            wheel_domain, rail_domain)
     return r, dr, b, db, normal, wheel_curvature, rail_curvature
 
@@ -123,7 +129,7 @@ def gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_slope, rail, rail_slope,
+def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel, wheel_mean, rail, rail_mean,
                    r0, window, wheel_domain, rail_domain):
     """The contact points at minima (x_w, y_w) (m,) [m] of D (eq 34) of configurations ``index`` (m,) (increasing; Gy, alpha, beta and, with ``has_gz``,
     Gz per configuration, of the wheel ``side``). The rail point is the one below the wheel point
@@ -137,13 +143,13 @@ def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable
     rail_curvature), each configuration's points in the order of |y_r|; the tables' kernel arrays
     and the curvature window as for :func:`point_geometry`."""
     p_w, rail_xy, gap, r, dr, b, db = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
-    return assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_slope,
-                           rail_slope, window, wheel_domain, rail_domain)
+    return assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_mean,
+                           rail_mean, window, wheel_domain, rail_domain)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_slope,
-                    rail_slope, window, wheel_domain, rail_domain):
+def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_mean,
+                    rail_mean, window, wheel_domain, rail_domain):
     """The contact points of :func:`contact_points` from the wheel points p_w (m, 3), the rail
     points' (x_r, y_r) (m, 2), the vertical gaps p_v = D with Gz = 0 (m,) and r, r', b, b' (m,)
     there (:func:`vertical_gaps`) of configurations ``index`` (m,) (increasing): :func:`chosen_points`,
@@ -152,7 +158,7 @@ def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, s
     count = chosen.size
     out = (np.empty(count, dtype=np.int64), np.empty((count, 3)), np.empty((count, 3)), np.empty(count),
            np.empty(count), np.empty(count), np.empty((count, 3)), np.empty((count, 2)), np.empty((count, 2)))
-    write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_slope, rail_slope, window,
+    write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_mean, rail_mean, window,
                  wheel_domain, rail_domain, 0, np.empty(0, dtype=np.int64), out)
     return out
 
@@ -198,7 +204,7 @@ def chosen_points(first, index, rail_xy, gap, db, gz, has_gz, unusable):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_slope, rail_slope, window,
+def write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_mean, rail_mean, window,
                  wheel_domain, rail_domain, row, skipped, out):
     """The fields of ContactPoints (config, wheel, rail, penetration, contact_angle, rolling_radius,
     normal, wheel_curvature, rail_curvature: ``out``, arrays of the whole set) of the contact
@@ -206,8 +212,8 @@ def write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, w
     :func:`assemble_points`: point i of them into row ``row`` + i + the number of entries of
     ``skipped`` (sorted configuration indices: the rows left to another method's points) below its
     configuration. The window means as for :func:`point_geometry`."""
-    (index, p_w, rail_xy, r, dr, b, db, chosen, penetration, wheel_slope, rail_slope, skipped) = borrowed(
-        (index, p_w, rail_xy, r, dr, b, db, chosen, penetration, wheel_slope, rail_slope, skipped))
+    (index, p_w, rail_xy, r, dr, b, db, chosen, penetration, wheel_mean, rail_mean, skipped) = borrowed(
+        (index, p_w, rail_xy, r, dr, b, db, chosen, penetration, wheel_mean, rail_mean, skipped))
     config, wheel_point, rail_point, depth, angle, radius, normal, wheel_curvature, rail_curvature = out
     passed = 0
     for i in range(chosen.size):
@@ -222,5 +228,5 @@ def write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, w
         depth[o], angle[o], radius[o] = penetration[i], np.arctan(side * db[q]), r[q]
         normal[o, 0], rail_curvature[o, 0] = 0.0, 0.0
         (normal[o, 1], normal[o, 2], wheel_curvature[o, 0], wheel_curvature[o, 1],
-         rail_curvature[o, 1]) = _surfaces(p_w[q, 1], rail_xy[q, 1], r[q], dr[q], db[q], wheel_slope, rail_slope,
+         rail_curvature[o, 1]) = _surfaces(p_w[q, 1], rail_xy[q, 1], r[q], dr[q], db[q], wheel_mean, rail_mean,
                                            window, wheel_domain, rail_domain)

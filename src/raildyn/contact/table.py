@@ -148,8 +148,8 @@ class Table(ContactBackend):
         self._prepare(data["count"], data["minima"], data["cell_ok"])
         #: the kernels' arguments after the configurations' (:func:`find_points`)
         self.kernel_arguments = (self._packed, self.diff.search_arguments, pair.wheel_table.kernel_arrays(),
-                                 pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
-                                 pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW,
+                                 pair.window_means("wheel"), pair.rail_table.kernel_arrays(),
+                                 pair.window_means("rail"), pair.nominal_radius, CURVATURE_WINDOW,
                                  pair.wheel_domain, pair.rail_domain)
         self.interpolated_configurations = 0
         self.exact_configurations = 0
@@ -407,7 +407,7 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
 
 
 @njit(cache=True, nogil=True)
-def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
+def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_mean, rail, rail_mean, r0,
                 window, wheel_domain, rail_domain):
     """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
     ``has_gz``, Gz; batches.inputs): :func:`table_minima`, then point_geometry.contact_points.
@@ -415,12 +415,12 @@ def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, whe
     index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
     unusable = handed == 2
     points = point_geometry.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,
-                                           wheel_slope, rail, rail_slope, r0, window, wheel_domain, rail_domain)
+                                           wheel_mean, rail, rail_mean, r0, window, wheel_domain, rail_domain)
     return points + _handed(first, unusable, handed)
 
 
 @njit(cache=True, nogil=True)
-def find_minima(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
+def find_minima(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_mean, rail, rail_mean, r0,
                 window, wheel_domain, rail_domain):
     """:func:`find_points` up to the choice of the contact points (batches.Batch's first round;
     arguments as there): the minima's configurations, p_w, (x_r, y_r), r, r', b, b', the rows of
@@ -444,7 +444,7 @@ def _handed(first, unusable, handed):
 
 
 @njit(cache=True, nogil=True)
-def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_slope, rail, rail_slope, r0,
+def find_seeds(first, last, gy, yaw, roll, gz, has_gz, side, table, search, wheel, wheel_mean, rail, rail_mean, r0,
                window, wheel_domain, rail_domain):
     """TABLE's region seeds (nn_polish.overlapping) of configurations with a vertical position,
     arguments as :func:`find_points`: the configurations and y_w [m] of the overlapping minima,

@@ -65,11 +65,15 @@ ExactFunction = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]
 
 class HermiteTable:
     """(f, f', f'') of ``exact`` on [joins[0], joins[-1]] [m], cells of width <= ``step`` [m]
-    that never straddle one of the inner ``joins``."""
+    that never straddle one of the inner ``joins``. ``relative_value``: if given, the "value" kind
+    holds f to within that times (1 + |f|) instead of _VALUE_TOLERANCE (for an f that is not a
+    length: contact/window.py's means of a curvature)."""
 
-    def __init__(self, exact: ExactFunction, joins: Sequence[float], step: float = STEP):
+    def __init__(self, exact: ExactFunction, joins: Sequence[float], step: float = STEP,
+                 relative_value: float | None = None):
         joins = np.asarray(joins, dtype=float)
         self.exact = exact
+        self._relative_value = relative_value
         self._key = next(_KEYS)
         _TABLES[self._key] = self
         self.lo, self.hi = joins[0], joins[-1]
@@ -110,6 +114,7 @@ class HermiteTable:
             ends.append(nodes[1:])
             h.append(np.full(n, self._section_step[k]))
         a, b, h = np.concatenate(starts), np.concatenate(ends), np.concatenate(h)
+        self._cell_start, self._cell_end = a, b
         first = np.zeros(a.shape, dtype=bool)
         first[self._section_offset[true_join[:-1]]] = True
         last = np.zeros(a.shape, dtype=bool)
@@ -135,7 +140,9 @@ class HermiteTable:
             (f, df, ddf), truth = self(inner), exact(inner)
             slope_missed = np.abs(df - truth[1]) > 1e-9 * (1 + np.abs(truth[1]))
             self._exact_slope_cells |= slope_missed
-            self._exact_value_cells |= ~(np.abs(f - truth[0]) <= _VALUE_TOLERANCE)
+            value_tolerance = (_VALUE_TOLERANCE if self._relative_value is None
+                               else self._relative_value * (1 + np.abs(truth[0])))
+            self._exact_value_cells |= ~(np.abs(f - truth[0]) <= value_tolerance)
             self._exact_mean_cells |= ~(np.abs(df - truth[1]) <= _MEAN_TOLERANCE * (1 + np.abs(truth[1])))
             self._exact_cells |= (np.abs(f - truth[0]) > 1e-12) | slope_missed | (
                 np.abs(ddf - truth[2]) > _CURVATURE_TOLERANCE * (1 + np.abs(truth[2])))
@@ -173,6 +180,25 @@ class HermiteTable:
         """(f, f', f'') at x [m]; NaN outside the table. ``even``: of f(|x|), the mirror image
         about x = 0 (f' odd)."""
         return tuple(self._evaluate(x, _ALL, even))
+
+    def exact_cells(self, needs: str) -> tuple[np.ndarray, np.ndarray]:
+        """The starts and ends [m] of the cells that hand ``needs`` (a kind of
+        :meth:`kernel_arrays`) to the exact function."""
+        flagged = self._flags(needs)
+        return self._cell_start[flagged], self._cell_end[flagged]
+
+    def hand_to_exact(self, starts, ends, needs: str) -> None:
+        """Hand ``needs`` to the exact function also in the cells that overlap one of the
+        intervals [starts[i], ends[i]] [m] (where the caller knows the polynomial cannot be
+        trusted between the check points)."""
+        starts, ends = np.asarray(starts, dtype=float), np.asarray(ends, dtype=float)
+        overlap = (self._cell_start[:, None] <= ends[None, :]) & (self._cell_end[:, None] >= starts[None, :])
+        self._flags(needs)[overlap.any(axis=1)] = True
+        self._pack()
+
+    def _flags(self, needs: str) -> np.ndarray:
+        return {"all": self._exact_cells, "slope": self._exact_slope_cells, "value": self._exact_value_cells,
+                "mean": self._exact_mean_cells}[needs]
 
     def kernel_arrays(self, needs: str = "all") -> tuple:
         """What compiled callers read the table from (:func:`table_point`'s ``table``). ``needs``:

@@ -73,9 +73,8 @@ def test_rotation_is_eq_8():
 
 
 def _kernel_tables(pair):
-    return (pair.wheel_table.kernel_arrays(), pair.wheel_table.kernel_arrays("mean"), pair.rail_table.kernel_arrays(),
-            pair.rail_table.kernel_arrays("mean"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain,
-            pair.rail_domain)
+    return (pair.wheel_table.kernel_arrays(), pair.window_means("wheel"), pair.rail_table.kernel_arrays(),
+            pair.window_means("rail"), pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
 
 
 @pytest.mark.parametrize("side", ["left", "right"])
