@@ -19,10 +19,10 @@ symmetries of :mod:`~raildyn.contact.training_data`):
    last evaluation of each point, which read the same tables.
 
 All four steps, the symmetry mapping and the range check run compiled (numba) in one call
-(:func:`~raildyn.contact.nn_polish.find_points`; large batches in blocks on threads), in stages
-of 64 configurations: each k-network runs once over a stage's configurations of that k; the
-networks' tanh is a rational approximation accurate to 2.2e-8
-(:func:`~raildyn.contact.network.fast_tanh`).
+(:func:`~raildyn.contact.nn_polish.find_points`; a large batch in blocks on threads, in two
+rounds: :mod:`~raildyn.contact.batches`), in stages of 256 configurations: each k-network runs
+once over a stage's configurations of that k; the networks' tanh is a rational approximation
+accurate to 2.2e-8 (:func:`~raildyn.contact.network.fast_tanh`).
 
 Why the polish: a network point a distance delta off the true minimum has D higher by about
 delta^T H delta / 2, so its computed penetration is too small by that much, and the Table 10
