@@ -197,6 +197,7 @@ class HermiteTable:
         self._pack()
 
     def _flags(self, needs: str) -> np.ndarray:
+        """The cells' exact-fallback flags of the kind ``needs`` (the array itself)."""
         return {"all": self._exact_cells, "slope": self._exact_slope_cells, "value": self._exact_value_cells,
                 "mean": self._exact_mean_cells}[needs]
 
