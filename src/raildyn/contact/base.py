@@ -232,10 +232,11 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
             and (vertical_position is None or type(vertical_position) in _SCALARS)
             and math.isfinite(sum(arrays)) and abs(yaw) <= MAX_ANGLE and abs(roll) <= MAX_ANGLE):
         # one configuration, valid by the checks below (an online call: its cost matters)
-        return _one_configuration(np.array(arrays, dtype=float).reshape(len(arrays), 1), SIDES[side])
+        return _configuration(np.array(arrays, dtype=float).reshape(len(arrays), 1), SIDES[side])
     try:
         arrays = [np.asarray(a, dtype=float) for a in arrays]
-        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+        shapes = {a.shape for a in arrays}          # alike, the common case: np.broadcast_shapes takes 2 us
+        shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*(a.shape for a in arrays))
     except (ValueError, TypeError) as exc:
         raise ContactError(f"contact inputs cannot be combined: {exc}") from None
     block = np.empty((len(arrays),) + shape)                 # one copy; its rows are the inputs
@@ -260,11 +261,11 @@ def checked_configuration(rows: np.ndarray, side: str) -> Configuration:
                 bad = a[np.argmax(np.abs(a))]
                 raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= "
                                    f"{MAX_ANGLE} rad (a wheelset turned this far is off the track)")
-    return Configuration(rows[0], rows[1], rows[2], rows[3] if len(rows) == 4 else None, SIDES[side])
+    return _configuration(rows, SIDES[side])
 
 
-def _one_configuration(rows: np.ndarray, side: float) -> Configuration:
-    """The Configuration of checked rows (3 or 4, 1), built without the frozen dataclass's
+def _configuration(rows: np.ndarray, side: float) -> Configuration:
+    """The Configuration of checked rows (3 or 4, n), built without the frozen dataclass's
     __init__ (which sets each field through object.__setattr__: 1.4 us of a 15-20 us online call)."""
     config = object.__new__(Configuration)
     config.__dict__.update(lateral_displacement=rows[0], yaw=rows[1], roll=rows[2],
