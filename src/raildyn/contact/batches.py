@@ -21,6 +21,8 @@ from .point_geometry import write_points
 #: a block's leading fields from a "minima" kernel: the minima's configurations, p_w, (x_r, y_r),
 #: r, r', b, b', the rows of the contact points among them and their penetrations
 _STATE = 9
+#: the leading fields from a "points" kernel: those of ContactPoints (without fallback)
+_FIELDS = 9
 
 
 def inputs(config) -> tuple:
@@ -71,7 +73,7 @@ def _fields(total: int) -> tuple:
 
 class Batch:
     """A compiled backend's answer to the n configurations of ``config``: ``points_kernel``
-    (returning the 9 fields of ContactPoints, then its extras: index arrays of configurations)
+    (returning the _FIELDS fields of ContactPoints, then its extras: index arrays of configurations)
     for one block, else ``minima_kernel`` (returning _STATE arrays, then the same extras) per block;
     both called as ``kernel(first, last, *inputs(config), *arguments)``. ``geometry``: the window
     means' tables, the curvature window and the domains (point_geometry.write_points')."""
@@ -85,14 +87,14 @@ class Batch:
     def extra(self, number: int) -> np.ndarray:
         """The kernels' extra array ``number`` (0 for the first after the fields), joined over the
         blocks."""
-        return joined(self.results, _STATE + number)
+        return joined(self.results, (_STATE if self.written else _FIELDS) + number)
 
     def points(self, handed: list) -> ContactPoints:
         """The contact points of all configurations: the blocks' and those of ``handed`` (the
         ContactPoints of the configurations the kernels did not answer, from DIFF)."""
         handed = [part for part in handed if part.size]
         if not self.written:
-            return ContactPoints.concatenate([ContactPoints(self.n, *self.results[0][:_STATE])] + handed, self.n)
+            return ContactPoints.concatenate([ContactPoints(self.n, *self.results[0][:_FIELDS])] + handed, self.n)
         other = ContactPoints.concatenate(handed, self.n) if handed else None
         counts = [result[7].size for result in self.results]
         rows = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int)

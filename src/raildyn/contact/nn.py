@@ -215,10 +215,10 @@ class NeuralNetwork(ContactBackend):
                                  pair.wheel_table.kernel_arrays(), pair.window_means("wheel"),
                                  pair.rail_table.kernel_arrays(), pair.window_means("rail"),
                                  pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain)
+        self._surfaces = surface_arguments(pair)           # a large batch's second round (batches.Batch)
 
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        batch = Batch(nn_polish.find_points, nn_polish.find_minima, config, self.kernel_arguments,
-                      surface_arguments(self.pair))
+        batch = Batch(nn_polish.find_points, nn_polish.find_minima, config, self.kernel_arguments, self._surfaces)
         fallback = batch.extra(0)
         return batch.points([diff_points(self.pair, config, fallback, True)] if fallback.size else [])
 

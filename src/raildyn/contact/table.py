@@ -151,6 +151,7 @@ class Table(ContactBackend):
                                  pair.window_means("wheel"), pair.rail_table.kernel_arrays(),
                                  pair.window_means("rail"), pair.nominal_radius, CURVATURE_WINDOW,
                                  pair.wheel_domain, pair.rail_domain)
+        self._surfaces = surface_arguments(pair)           # a large batch's second round (batches.Batch)
         self.interpolated_configurations = 0
         self.exact_configurations = 0
         self.fallback_configurations = 0
@@ -253,7 +254,7 @@ class Table(ContactBackend):
 
     # ------------------------------------------------------------------ lookup
     def _find_impl(self, config: Configuration) -> ContactPoints:
-        batch = Batch(find_points, find_minima, config, self.kernel_arguments, surface_arguments(self.pair))
+        batch = Batch(find_points, find_minima, config, self.kernel_arguments, self._surfaces)
         off_profiles, outside = batch.extra(0), batch.extra(1)
         self._count(config.size, batch.extra(2).size, off_profiles, outside)
         return batch.points([diff_points(self.pair, config, subset, marked)
