@@ -80,9 +80,39 @@ def _slope_only(exact, rot, gy, y, r, dr, rail_slope):
         return np.nan, False
     g = rdr / Q
     Y = gy + rot[3] * x + rot[4] * y - rot[5] * Q                  # eq (35)
-    # the look-up inlined (the grid of F is DIFF's hottest loop; profiles/table.py)
     _, db, _, flagged = table_point_exact(abs(Y), rail_slope) if exact else polynomial_point(abs(Y), rail_slope)
     return (rot[7] - rot[8] * g) - np.sign(Y) * db * (rot[4] - rot[5] * g), flagged   # eq (47)
+
+
+@njit(cache=True, nogil=True)
+def grid_room(size):
+    """Room for the values at ``size`` grid nodes (:func:`_grid_slopes`): F and three more."""
+    return np.empty(size), np.empty(size), np.empty(size), np.empty(size)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _grid_slopes(exact, rot, gy, side, lo, hi, grid, r_grid, dr_grid, rail_slope, room):
+    """F of eq (47) at the grid nodes lo..hi-1, as :func:`_slope_only` there, into room[0]
+    (:func:`grid_room`; the others are scratch). Two passes: the traced root, the rail point Y and
+    the two factors of eq (47) at every node first (no look-ups: the compiler vectorizes it), then
+    b' at each Y; the same operations as :func:`_slope_only`, so the same values, in 13 instead of
+    30 ns a node (DIFF's hottest loop; as rows of one 2-D array, 18 ns)."""
+    values, Y, A, B = room
+    # the entries as locals: the stores below could alias the array, and its reloads would keep
+    # the compiler from vectorizing
+    entries = (rot[0], rot[1], rot[2], rot[3], rot[4], rot[5], rot[6], rot[7], rot[8], rot[9], rot[10])
+    for j in range(lo, hi):
+        r, dr = r_grid[j], side * dr_grid[j]
+        x, Q, valid, rdr, _, _, _ = _traced_root(entries, r, dr)
+        g = rdr / Q
+        Y[j] = gy + entries[3] * x + entries[4] * (side * grid[j]) - entries[5] * Q if valid and Q > 0.0 else np.nan
+        A[j], B[j] = entries[7] - entries[8] * g, entries[4] - entries[5] * g   # the factors of eq (47)
+    for j in range(lo, hi):
+        if np.isnan(Y[j]):
+            values[j] = np.nan
+            continue
+        _, db, _, _ = table_point_exact(abs(Y[j]), rail_slope) if exact else polynomial_point(abs(Y[j]), rail_slope)
+        values[j] = A[j] - np.sign(Y[j]) * db * B[j]
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
@@ -146,12 +176,13 @@ def _refine(exact, rot, gy, a, b, fa, start, wheel, r0, rail, out):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _inverse_cubic(F, y, j, j0, j1):
-    """First estimate of the root in [y_j, y_j+1]: y as the cubic through the four grid values
-    around the bracket (nodes clipped to the window [j0, j1)), taken as a function of F, at F = 0
-    (inverse interpolation, error of order h^4); where they are not finite and monotone, or the
-    bracket touches the window's ends: the secant."""
-    secant = y[j] - F[j] * (y[j + 1] - y[j]) / (F[j + 1] - F[j])
+def _inverse_cubic(F, grid, side, j, j0, j1):
+    """First estimate of the root in [y_j, y_j+1] (y = side * grid): y as the cubic through the
+    four grid values around the bracket (nodes clipped to the evaluated nodes [j0, j1)), taken as a
+    function of F, at F = 0 (inverse interpolation, error of order h^4); where they are not finite
+    and monotone, or the bracket touches the evaluated nodes' ends: the secant."""
+    y0, y1 = side * grid[j], side * grid[j + 1]
+    secant = y0 - F[j] * (y1 - y0) / (F[j + 1] - F[j])
     if j - 1 < j0 or j + 2 >= j1:
         return secant
     f = F[j - 1:j + 3]
@@ -169,7 +200,7 @@ def _inverse_cubic(F, y, j, j0, j1):
         for m in range(4):
             if m != i:
                 weight *= f[m] / (f[m] - f[i])
-        estimate += weight * y[j - 1 + i]
+        estimate += weight * (side * grid[j - 1 + i])
     return estimate
 
 
@@ -196,7 +227,7 @@ def _window(rot, gy, side, grid, bounds, rail_domain, grid_step):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _join_brackets(exact, rot, gy, side, F, j0, j1, grid, centres, offsets, wheel, r0, rail_slope):
+def _join_brackets(exact, rot, gy, side, F, j0, j1, segments, grid, centres, offsets, wheel, r0, rail_slope):
     """Brackets (a, b, F(a), start) (m, 4) of roots next to the profiles' joins that the grid can
     miss: where r'' or b'' jumps, F bends
     sharply, and a minimum of D beside the join and the maximum on its other side can fall into
@@ -205,17 +236,19 @@ def _join_brackets(exact, rot, gy, side, F, j0, j1, grid, centres, offsets, whee
     ``offsets`` around it, and windows with two sign changes or more give brackets. (Measured on
     20,000 pressed-in configurations at the 0.25 mm grid: 33 minima of 50-60 um penetration
     missed, at the wheel's flank/root join and the rail's R300/R80 join, without this; none with.)
-    Also returns whether a table flagged any sample."""
+    F is read only on the evaluated ``segments`` (rows [lo, hi) of grid nodes in the window
+    [j0, j1)). Also returns whether a table flagged any sample."""
     found = np.empty((0, 4))
     flagged = False
     n = j1 - j0
     turning = np.zeros(n, dtype=np.bool_)
     any_turning = False
-    for i in range(1, n - 1):
-        f0, f1, f2 = F[j0 + i - 1], F[j0 + i], F[j0 + i + 1]
-        turning[i] = ((f1 - f0) * (f2 - f1) < 0.0 and f0 * f1 > 0.0 and f1 * f2 > 0.0
-                      and abs(f1) < abs(f1 - f0) + abs(f2 - f1))   # F could reach 0 nearby
-        any_turning = any_turning or turning[i]
+    for lo, hi in segments:
+        for j in range(lo + 1, hi - 1):
+            f0, f1, f2 = F[j - 1], F[j], F[j + 1]
+            turning[j - j0] = ((f1 - f0) * (f2 - f1) < 0.0 and f0 * f1 > 0.0 and f1 * f2 > 0.0
+                               and abs(f1) < abs(f1 - f0) + abs(f2 - f1))   # F could reach 0 nearby
+            any_turning = any_turning or turning[j - j0]
     if not any_turning:
         return found, flagged
     samples = np.empty(offsets.size)
@@ -258,17 +291,21 @@ def minima(R, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, w
     ``rail_joins`` the rail's (left side's y_r); ``offsets`` the join windows' samples [m];
     ``wheel``, ``rail`` the tables' kernel arrays, ``rail_slope`` the rail's for b' alone; r0 the
     nominal radius (these are Diff.search_arguments)."""
+    # borrowed: handing ~20 counted arrays to configuration_minima cost 0.25 us per configuration
+    (R, gy, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail,
+     rail_slope) = borrowed((R, gy, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel,
+                             rail, rail_slope))
     k = R.shape[0]
     index = np.empty(16 * k + 16, dtype=np.int64)
     rows = np.empty((index.size, len(FIELDS)))
     count = 0
-    F = np.empty(grid.size)
+    room = grid_room(grid.size)
     rot = np.empty(11)
     everywhere = np.empty(0)
     for c in range(k):
         rotation_entries(R[c], rot)
         found = configuration_minima(rot, gy[c], side, everywhere, 0.0, grid, r_grid, dr_grid, bounds, rail_domain,
-                                     grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+                                     grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, room)
         while count + found.shape[0] > index.size:
             index, rows = grow(index, rows)
         index[count:count + found.shape[0]] = c
@@ -279,40 +316,40 @@ def minima(R, gy, side, grid, r_grid, dr_grid, bounds, rail_domain, grid_step, w
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def configuration_minima(rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain, grid_step,
-                         wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F):
+                         wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, room):
     """The valid minima's rows of FIELDS (m, 11) by y_w of one configuration (rotation entries
     ``rot``, shift gy [m]): steps 1-5 of the module docstring with the tables' polynomials, and
     again with their exact fallback where a table flagged a point. Given points ``near`` [m] in
     the grid's coordinate (the left wheel's y_w, side * y_w; increasing), the grid is searched only
     within ``reach`` [m] of them (the TABLE backend's transition cells, near their corners'
-    minima); with none, over the whole window. The other arguments as :func:`minima`'s; ``F`` is room for the grid values."""
+    minima); with none, over the whole window. The other arguments as :func:`minima`'s; ``room``:
+    :func:`grid_room` of the grid's size."""
     found, flagged = _configuration(False, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain,
-                                    grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+                                    grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, room)
     if flagged:
         found, _ = _configuration(True, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain,
-                                  grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F)
+                                  grid_step, wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, room)
     return found
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _configuration(exact, rot, gy, side, near, reach, grid, r_grid, dr_grid, bounds, rail_domain, grid_step,
-                   wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, F):
+                   wheel_joins, rail_joins, offsets, wheel, r0, rail, rail_slope, room):
     """Steps 1-5 of the module docstring for one configuration (rotation entries ``rot``, shift
     gy), the grid restricted to within ``reach`` of ``near`` if given (:func:`configuration_minima`),
     the tables read with their ``exact`` fallback or without: its minima's rows of FIELDS
-    (m, 11) by y_w, and whether a table flagged a point (``F`` is room for the grid values)."""
+    (m, 11) by y_w, and whether a table flagged a point (``room``: :func:`grid_room`)."""
     (rot, near, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel, rail, rail_slope,
-     F) = borrowed((rot, near, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets, wheel,
-                    rail, rail_slope, F))
-    y = side * grid
+     room) = borrowed((rot, near, grid, r_grid, dr_grid, bounds, rail_domain, wheel_joins, rail_joins, offsets,
+                       wheel, rail, rail_slope, room))
     j0, j1 = _window(rot, gy, side, grid, bounds, rail_domain, grid_step)
     flagged = False
-    # F on the whole window, or on the nodes within reach of each near point (NaN at the others:
-    # no bracket there). The grid's values only place the brackets (each is refined, and checked,
-    # with the exact fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40,
-    # misses by 2e-5 of b')
-    if near.size > 0:
-        F[j0:j1] = np.nan
+    # F on the whole window, or on the nodes within reach of each near point: the evaluated
+    # segments [lo, hi) of grid nodes, increasing, touching ones joined; brackets lie within them.
+    # The grid's values only place the brackets (each is refined, and checked, with the exact
+    # fallback): their flags are not followed (the rail's gauge face, |b'| ~ 40, misses by 2e-5
+    # of b')
+    segments = []
     h = grid[1] - grid[0]
     done = j0
     for m in range(max(near.size, 1)):
@@ -320,20 +357,30 @@ def _configuration(exact, rot, gy, side, near, reach, grid, r_grid, dr_grid, bou
         if near.size > 0:
             lo = max(int(np.ceil((near[m] - reach - grid[0]) / h)), done)
             hi = min(int(np.floor((near[m] + reach - grid[0]) / h)) + 1, j1)
-        for j in range(lo, hi):
-            F[j] = _slope_only(exact, rot, gy, y[j], r_grid[j], side * dr_grid[j], rail_slope)[0]
-        done = max(done, hi)
+        if lo >= hi:
+            continue
+        _grid_slopes(exact, rot, gy, side, lo, hi, grid, r_grid, dr_grid, rail_slope, room)
+        if len(segments) > 0 and segments[-1][1] == lo:
+            segments[-1] = (segments[-1][0], hi)
+        else:
+            segments.append((lo, hi))
+        done = hi
+    values = room[0]
     brackets = []
-    for j in range(j0, j1 - 1):
-        if np.sign(F[j]) * np.sign(F[j + 1]) < 0.0:
-            brackets.append((y[j], y[j + 1], F[j], _inverse_cubic(F, y, j, j0, j1)))
-    for j in range(j0, j1):
-        if F[j] == 0.0:                                            # a root on a grid node
-            brackets.append((y[j], y[j], F[j], y[j]))
+    for lo, hi in segments:
+        for j in range(lo, hi - 1):
+            if np.sign(values[j]) * np.sign(values[j + 1]) < 0.0:
+                start = _inverse_cubic(values, grid, side, j, lo, hi)
+                brackets.append((side * grid[j], side * grid[j + 1], values[j], start))
+    for lo, hi in segments:
+        for j in range(lo, hi):
+            if values[j] == 0.0:                                   # a root on a grid node
+                brackets.append((side * grid[j], side * grid[j], values[j], side * grid[j]))
     if j1 - j0 > 2:
         # the wheel's joins, and the wheel coordinates below the rail's (eq 35 with x_w = 0, Q = r0)
         centres = np.concatenate((side * wheel_joins, (side * rail_joins - gy + rot[5] * r0) / rot[4]))
-        extra, again = _join_brackets(exact, rot, gy, side, F, j0, j1, grid, centres, offsets, wheel, r0, rail_slope)
+        extra, again = _join_brackets(exact, rot, gy, side, values, j0, j1, segments, grid, centres, offsets, wheel, r0,
+                                      rail_slope)
         flagged = flagged or again
         for m in range(extra.shape[0]):
             brackets.append((extra[m, 0], extra[m, 1], extra[m, 2], extra[m, 3]))

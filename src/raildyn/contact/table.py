@@ -65,7 +65,7 @@ from .base import (Configuration, ContactBackend, ContactPoints, backend_for, di
 from .batches import Batch, blocks, inputs
 from .cache import cached_arrays
 from .diff import chunks
-from .diff_search import configuration_minima, grow, rotation_entries
+from .diff_search import configuration_minima, grid_room, grow, rotation_entries
 from .grid import check_lengths
 from .pair import CURVATURE_WINDOW
 from ..progress import TextProgress
@@ -368,7 +368,7 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
     Diff.search_arguments). Returns their configuration indices (m,) in increasing order and
     (x_w, y_w) (m,) [m]; and per configuration (last - first,) 0 where interpolated, 1 in a
     transition cell, 2 outside the table (no minima: for DIFF)."""
-    gy, yaw, roll, table = borrowed((gy, yaw, roll, table))
+    gy, yaw, roll, table, search = borrowed((gy, yaw, roll, table, search))   # search: 0.25 us a transition cell
     width = int(table[9])
     index = np.empty((last - first) * width + 16, dtype=np.int64)
     xy = np.empty((index.size, 2))
@@ -376,7 +376,7 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
     size_yaw, size_roll = int(table[5]), int(table[8])
     uniform = _parts(table)[1]
     out = np.empty(2 * width)
-    near, R, rot, F = np.empty(8 * width), np.empty((3, 3)), np.empty(11), np.empty(search[0].size)
+    near, R, rot, room = np.empty(8 * width), np.empty((3, 3)), np.empty(11), grid_room(search[0].size)
     count = 0
     for c in range(first, last):
         on_gy, i, t = _locate(table, 0, side * gy[c])
@@ -390,7 +390,7 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
             n = _corner_minima(table, i, j, k, near)
             rz_rx_into(yaw[c], roll[c], R)                                  # eq (8)
             rotation_entries(R, rot)
-            found = configuration_minima(rot, gy[c], side, near[:n], _LOCAL_REACH, *search, F)
+            found = configuration_minima(rot, gy[c], side, near[:n], _LOCAL_REACH, *search, room)
             while count + found.shape[0] > index.size:
                 index, xy = grow(index, xy)
             for s in range(found.shape[0]):

@@ -216,13 +216,13 @@ def test_a_search_near_given_points_finds_the_minima_within_reach_and_only_those
     """diff_search.configuration_minima restricted to the grid within ``reach`` of given points
     (TABLE's transition cells): near each of the whole search's minima it finds that minimum,
     bit for bit; far from all of them it finds none."""
-    from raildyn.contact.diff_search import configuration_minima, rotation_entries
+    from raildyn.contact.diff_search import configuration_minima, grid_room, rotation_entries
     from raildyn.rotation import rz_rx
 
     pair = WheelRailPair(laying_angle=1 / 40)
     search = get_backend("DIFF")(pair).search_arguments
     grid = search[0]
-    F, rot = np.empty(grid.size), np.empty(11)
+    F, rot = grid_room(grid.size), np.empty(11)
     rng = np.random.default_rng(21)
     two_points = 0
     for gy, yaw, roll in zip(rng.uniform(-9e-3, 9e-3, 60), rng.uniform(-0.01, 0.01, 60), rng.uniform(-0.005, 0.005, 60)):
