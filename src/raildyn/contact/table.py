@@ -41,13 +41,21 @@ configuration whose interpolated point fell off the profiles would also be hande
 unmarked; none of the 1e5 Table 9 configurations does.)
 
 Options (SI): the table covers |Gy| <= ``lateral_range`` (13 mm) with step ``lateral_step``
-(0.1 mm), |alpha| <= ``yaw_range`` (0.012 rad) with step ``yaw_step`` (1 mrad) and
-|beta| <= ``roll_range`` (0.01 rad) with step ``roll_step`` (0.5 mrad). These defaults cover the
-paper's Table 9 ranges and what vehicle dynamics sees (flange contact at |Gy| ~ 12 mm): 139,113
-nodes and 124,800 cell centres of DIFF, built in about 45 s on one core, 89 % of the cells
+(0.1 mm), |alpha| <= ``yaw_range`` (0.012 rad) with step ``yaw_step`` (2 mrad) and
+|beta| <= ``roll_range`` (0.01 rad) with step ``roll_step`` (0.125 mrad). These defaults cover the
+paper's Table 9 ranges and what vehicle dynamics sees (flange contact at |Gy| ~ 12 mm): 294,147
+nodes and 249,600 cell centres of DIFF, built in about 6 s on this 2-core machine, 16 MB at 1/40
+(25 MB at 1/20, whose two-point contacts leave room for three minima), 95.5 % of the cells
 interpolated (S1002/UIC60 at 1/40). The steps were chosen by measuring against DIFF
-(benchmarks/bench_table.py): halving all three steps from (0.2 mm, 2 mrad, 1 mrad) raised the
-interpolated share of the cells from 57 % to 80 % (at a 0.01 mm centre tolerance). The
+(benchmarks/bench_table.py; share of the configurations in transition cells, dynamics-like /
+Table 9 samples, 1/40): from (0.1 mm, 1 mrad, 0.5 mrad), 10.1 / 21.6 %, halving the Gy step gave
+9.4 / 20.1 % and halving the yaw step 10.0 / 21.6 %, but halving the roll step 5.6 / 12.0 % and
+quartering it 4.0 / 8.5 %: the number of minima changes with beta above all. The yaw step was
+then doubled at no cost in that share (5.6 / 12.1 % with the 0.25 mrad roll step); at 4 mrad the
+penetration's error grew (99th percentile 0.12-0.17 um against 0.04-0.05). Against DIFF on 20,000
+pressed-in configurations of each sample, the largest wheel-point error went from 0.097 / 0.239 mm
+to 0.061 / 0.063 mm and the penetration's 99th percentile from 0.051 / 0.108 um to 0.039 /
+0.052 um; TABLE's batched time on the Table 9 sample fell by a quarter. The
 table is built once per placed geometry and these options, and reused from the on-disk cache
 (:mod:`~raildyn.contact.cache`); a build prints one progress line on stderr.
 """
@@ -84,10 +92,12 @@ _GAP_TOLERANCE = 0.05e-6
 #: [m] or [rad] slack on the table's ranges against the round-off of a node's own coordinate
 _EDGE = 1e-12
 #: [m] in a transition cell DIFF's grid is searched within this of the corners' minima (a minimum
-#: farther from all of them would be missed): of the 149,000 minima of 83,000 configurations in
-#: such cells (Table 9 and dynamics-like samples, both sides, 1/40 and 1/20) the farthest lies
-#: 3.1 mm from its nearest corner minimum, 99.9 % within 2.5 mm; with this reach TABLE found
-#: exactly DIFF's minima in all of them
+#: farther from all of them would be missed). Of the minima in such cells (dynamics-like and
+#: Table 9 samples, 1/40 and 1/20) the farthest from its nearest corner minimum lies 3.1 mm away
+#: with a 0.5 mrad roll step (149,000 minima of 83,000 configurations, 99.9 % within 2.5 mm) and
+#: 1.72 mm with the default 0.125 mrad (94,000 of 51,000, 99.9 % within 1.23 mm); with this reach
+#: TABLE found exactly DIFF's minima in all of them. (3 mm would do for the default steps only,
+#: and saves about a tenth of a transition cell's time)
 _LOCAL_REACH = 5e-3
 
 
@@ -127,8 +137,8 @@ class Table(ContactBackend):
     """
 
     name = "TABLE"
-    options = {"lateral_range": 13.0e-3, "lateral_step": 0.1e-3, "yaw_range": 0.012, "yaw_step": 1.0e-3,
-               "roll_range": 0.010, "roll_step": 0.5e-3}
+    options = {"lateral_range": 13.0e-3, "lateral_step": 0.1e-3, "yaw_range": 0.012, "yaw_step": 2.0e-3,
+               "roll_range": 0.010, "roll_step": 0.125e-3}
 
     def __init__(self, pair, **options):
         super().__init__(pair, **options)
