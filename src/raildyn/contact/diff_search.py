@@ -468,6 +468,12 @@ def interpenetration_at(rot, gy, gz, y, wheel, r0, rail_surface):
     (point_geometry.profile_at); ``rail_surface``: the rail table's arrays for b alone
     (contact/patches.py samples h)."""
     f, dr, _ = profile_at(wheel, y)
+    return interpenetration_from(rot, gy, gz, y, f, dr, r0, rail_surface)
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def interpenetration_from(rot, gy, gz, y, f, dr, r0, rail_surface):
+    """:func:`interpenetration_at` given the wheel's f and r' at y [m] (r = r0 + f)."""
     x, Q, valid, _, _, _, _ = _traced_root(rot, r0 + f, dr)
     b = profile_at(rail_surface, gy + rot[3] * x + rot[4] * y - rot[5] * Q)[0]   # eq (35)
     gap = rot[7] * y - rot[8] * Q - b + gz                                       # D, eq (39)

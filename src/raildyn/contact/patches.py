@@ -53,14 +53,16 @@ The vehicle model uses this with the scenario key ``contact.patches: region``.
 
 from __future__ import annotations
 
+import weakref
+
 import numpy as np
 from numba import njit
 
 from ..borrow import borrowed
 from .base import Configuration, ContactPoints
-from .diff_search import interpenetration_at, rotation_entries
+from .diff_search import interpenetration_at, interpenetration_from, rotation_entries
 from .pair import CURVATURE_WINDOW
-from .point_geometry import point_geometry, vertical_gaps
+from .point_geometry import point_geometry, profile_at, vertical_gaps
 
 #: [m] spacing of the lattice of h and the farthest sample from each point (step 1)
 STEP, REACH = 0.5e-3, 40.0e-3
@@ -68,6 +70,44 @@ STEP, REACH = 0.5e-3, 40.0e-3
 REFINE = 20
 _HALF = int(round(REACH / STEP))                   # samples on either side of a point's own
 _NEAR = np.linspace(-1.0, 1.0, REFINE + 1) * STEP  # the refinement's samples about a hump's
+_NODE = REFINE // 2                                # the offset of the lattice sample itself
+assert _NEAR[_NODE] == 0.0
+#: per pair, :func:`wheel_lattice`'s table
+_LATTICES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def wheel_lattice(pair) -> tuple[np.ndarray, int]:
+    """The wheel's f [m] and r' at every sample the kernel may take on the lattice (both sides'
+    wheel coordinates y_w = n STEP + _NEAR[i], n the lattice number, i the refinement's offset;
+    i = _NODE: the lattice sample): rows (n - first) (REFINE + 1) + i of an array (m, 2), and
+    ``first``. Computed once per pair (with the profile table, as the samples would be: the same
+    values), so that a sample looks up the rail alone: the S-curve's patches 40 -> 26 us per
+    evaluation."""
+    if pair not in _LATTICES:
+        first = -int(np.ceil(max(abs(v) for v in pair.wheel_domain) / STEP)) - 1
+        y = ((np.arange(first, 1 - first) * STEP)[:, None] + _NEAR[None, :]).ravel()
+        _LATTICES[pair] = (_wheel_values(y, pair.wheel_table.kernel_arrays()), first)
+    return _LATTICES[pair]
+
+
+@njit(cache=True, nogil=True)
+def _wheel_values(y, wheel):
+    """The wheel's (f, r') at y (m,) [m] (m, 2)."""
+    values = np.empty((y.size, 2))
+    for i in range(y.size):
+        values[i, 0], values[i, 1], _ = profile_at(wheel, y[i])
+    return values
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _sample(rot, gy, gz, y, n, offset, lattice, first, wheel, r0, rail_surface):
+    """h and x_w (diff_search.interpenetration_at) at y [m], the sample of lattice number n at the
+    refinement's ``offset`` (n < first: not a lattice sample, e.g. one clipped to the wheel's end),
+    the wheel read from :func:`wheel_lattice`'s ``lattice`` where it holds the sample."""
+    row = (n - first) * (REFINE + 1) + offset
+    if n >= first and row < lattice.shape[0]:
+        return interpenetration_from(rot, gy, gz, y, lattice[row, 0], lattice[row, 1], r0, rail_surface)
+    return interpenetration_at(rot, gy, gz, y, wheel, r0, rail_surface)
 
 
 def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
@@ -81,23 +121,24 @@ def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
     return ContactPoints(config.size, *contacts(
         config.rotation(), config.lateral_displacement, config.vertical_position, config.side,
         np.ascontiguousarray(index, dtype=np.int64), np.ascontiguousarray(y_w, dtype=float), lo, hi,
-        pair.wheel_table.kernel_arrays(), pair.window_means("wheel"), pair.rail_table.kernel_arrays(),
-        pair.window_means("rail"), pair.rail_table.kernel_arrays("value"), pair.nominal_radius,
-        CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
+        wheel_lattice(pair), pair.wheel_table.kernel_arrays(), pair.window_means("wheel"),
+        pair.rail_table.kernel_arrays(), pair.window_means("rail"), pair.rail_table.kernel_arrays("value"),
+        pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_mean, rail, rail_mean, rail_surface, r0, window,
-             wheel_domain, rail_domain):
+def contacts(R, gy, gz, side, index, y_w, lo, hi, lattice, wheel, wheel_mean, rail, rail_mean, rail_surface, r0,
+             window, wheel_domain, rail_domain):
     """:func:`region_contacts` for configurations with rotations R (n, 3, 3), Gy and Gz (n,) [m] on
     one side (+1 left, -1 right) whose wheel spans [lo, hi] [m], the points' configurations
-    ``index`` (k,) and y_w (k,) [m], the profile tables' arrays (``rail_surface``: b alone) and
+    ``index`` (k,) and y_w (k,) [m], :func:`wheel_lattice`'s (table, first), the profile tables'
+    arrays (``rail_surface``: b alone) and
     the pair's r0, curvature window and domains [m]. Returns the contacts' fields of
     :class:`~raildyn.contact.base.ContactPoints` (config, wheel, rail, penetration, contact angle,
     rolling radius, normal, wheel and rail curvatures)."""
     R, gy, gz, index, y_w, wheel, rail_surface = borrowed((R, gy, gz, index, y_w, wheel, rail_surface))
     rot = np.empty(11)                                        # the rotation entries of one configuration
-    config, x, y, run, runs = _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot)
+    config, x, y, run, runs = _humps(R, gy, gz, index, y_w, lo, hi, lattice, wheel, r0, rail_surface, rot)
     k = config.size
     rotations = np.empty((k, 3, 3))
     for i in range(k):
@@ -106,7 +147,7 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_mean, rail, rail_
     depth = -(gap + gz[config])                               # h at the hump, eq (39)
     # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
     # cos(theta) = 1 / sqrt(1 + b'^2) (eqs 50-53)
-    shares = _saddle_shares(R, gy, gz, config, y, depth, run, runs, wheel, r0, rail_surface, rot)
+    shares = _saddle_shares(R, gy, gz, config, y, depth, run, runs, lattice, wheel, r0, rail_surface, rot)
     penetration = (depth - shares) / np.sqrt(1.0 + db**2)
     kept = np.flatnonzero(penetration > 0.0)
     # each configuration's contacts by |y_r| (base.make_points' order)
@@ -122,15 +163,17 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, wheel, wheel_mean, rail, rail_
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot):
+def _humps(R, gy, gz, index, y_w, lo, hi, lattice, wheel, r0, rail_surface, rot):
     """Steps 1, 2 and 4 for the points of configurations ``index`` (k,) at y_w (k,) [m] (R, Gy, Gz
     and [lo, hi] as in :func:`contacts`): the humps' configurations, x_w and y_w [m], ordered by
     configuration and y_w, each hump once, the run each was found in, and the runs: rows (r, 2
     _HALF + 1) of h [m] on the lattice numbers base + column, with (base, first and last column
-    sampled) (r, 3). ``rot``: room for the rotation entries."""
+    sampled) (r, 3). ``lattice``: :func:`wheel_lattice`'s; ``rot``: room for the rotation entries."""
     R, gy, gz, index, y_w, wheel, rail_surface, rot = borrowed((R, gy, gz, index, y_w, wheel, rail_surface, rot))
+    lattice, first_number = borrowed(lattice)
     m = 2 * _HALF + 1
     h, x, y = np.full((index.size, m), np.nan), np.empty(m), np.empty(m)
+    numbers = np.empty(m, dtype=np.int64)          # each sample's lattice number (first - 1: clipped)
     runs = np.zeros((index.size, 3), dtype=np.int64)
     found_index, found_run = [np.int64(0) for _ in range(0)], [np.int64(0) for _ in range(0)]
     found_y, found_x = [0.0 for _ in range(0)], [0.0 for _ in range(0)]
@@ -148,17 +191,21 @@ def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot):
         base = int(np.round(y_w[p] / STEP)) - _HALF
         for j in range(m):
             y[j] = min(max((base + j) * STEP, lo), hi)
-        row[_HALF], x[_HALF] = interpenetration_at(rot, gy[c], gz[c], y[_HALF], wheel, r0, rail_surface)
+            numbers[j] = base + j if y[j] == (base + j) * STEP else first_number - 1
+        row[_HALF], x[_HALF] = _sample(rot, gy[c], gz[c], y[_HALF], numbers[_HALF], _NODE, lattice, first_number,
+                                       wheel, r0, rail_surface)
         first, closed_left = _HALF, False
         while first > 0 and lo < y[first]:
-            row[first - 1], x[first - 1] = interpenetration_at(rot, gy[c], gz[c], y[first - 1], wheel, r0, rail_surface)
+            row[first - 1], x[first - 1] = _sample(rot, gy[c], gz[c], y[first - 1], numbers[first - 1], _NODE, lattice,
+                                                   first_number, wheel, r0, rail_surface)
             if not row[first - 1] > 0.0:
                 closed_left = True
                 break
             first -= 1
         end, closed_right = _HALF + 1, False
         while end < m and y[end - 1] < hi:
-            row[end], x[end] = interpenetration_at(rot, gy[c], gz[c], y[end], wheel, r0, rail_surface)
+            row[end], x[end] = _sample(rot, gy[c], gz[c], y[end], numbers[end], _NODE, lattice, first_number, wheel,
+                                       r0, rail_surface)
             if not row[end] > 0.0:
                 closed_right = True
                 break
@@ -179,7 +226,8 @@ def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot):
             # vertex of the parabola through it and its neighbours
             samples = y[j] + _NEAR
             for i in range(samples.size):
-                h_near[i], x_near[i] = interpenetration_at(rot, gy[c], gz[c], samples[i], wheel, r0, rail_surface)
+                h_near[i], x_near[i] = _sample(rot, gy[c], gz[c], samples[i], numbers[j], i, lattice, first_number,
+                                               wheel, r0, rail_surface)
             best = _peak(samples, h_near, 2.0 * STEP / REFINE)
             # x_w varies slowly along y_w, and D is stationary in it: interpolated between the samples
             cell = min(max(int(np.floor((best - samples[0]) / (samples[1] - samples[0]))), 0), _NEAR.size - 2)
@@ -205,16 +253,18 @@ def _humps(R, gy, gz, index, y_w, lo, hi, wheel, r0, rail_surface, rot):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _saddle_shares(R, gy, gz, index, y, h, run, runs, wheel, r0, rail_surface, rot):
+def _saddle_shares(R, gy, gz, index, y, h, run, runs, lattice, wheel, r0, rail_surface, rot):
     """The depth [m] each hump leaves to its neighbours (step 3); humps at wheel coordinates y_w
     [m] with depths h [m] of configurations ``index``, ordered by configuration and y_w, found in
     the runs ``run`` of ``runs`` (:func:`_humps`). For neighbours i, j with the saddle s between
     them (the least h on the lattice between them, at least 0) and prominences p_i = h_i - s,
     p_j = h_j - s, hump i leaves s p_j / (p_i + p_j); a hump with neighbours on both sides leaves
-    the larger of its two shares. ``rot``: room for the rotation entries."""
+    the larger of its two shares. ``lattice``: :func:`wheel_lattice`'s; ``rot``: room for the
+    rotation entries."""
     R, gy, gz, index, y, h, run, runs, wheel, rail_surface, rot = borrowed((R, gy, gz, index, y, h, run, runs, wheel,
                                                                             rail_surface, rot))
     rows, limits = runs
+    lattice, first_number = borrowed(lattice)
     shares = np.zeros(index.size)
     for i in range(index.size - 1):
         c = index[i]
@@ -222,14 +272,15 @@ def _saddle_shares(R, gy, gz, index, y, h, run, runs, wheel, r0, rail_surface, r
             continue
         rotation_entries(R[c], rot)
         saddle = np.inf
-        for lattice in range(int(np.ceil(y[i] / STEP)), int(np.floor(y[i + 1] / STEP)) + 1):
+        for number in range(int(np.ceil(y[i] / STEP)), int(np.floor(y[i + 1] / STEP)) + 1):
             value = np.nan
             for r in (run[i], run[i + 1]):         # sampled already by one of the humps' runs
-                column = lattice - limits[r, 0]
+                column = number - limits[r, 0]
                 if limits[r, 1] <= column <= limits[r, 2]:
                     value = rows[r, column]
             if np.isnan(value):
-                value = interpenetration_at(rot, gy[c], gz[c], lattice * STEP, wheel, r0, rail_surface)[0]
+                value = _sample(rot, gy[c], gz[c], number * STEP, number, _NODE, lattice, first_number, wheel, r0,
+                                rail_surface)[0]
             saddle = min(saddle, value)
         saddle = max(min(saddle, h[i], h[i + 1]), 0.0)
         left, right = h[i] - saddle, h[i + 1] - saddle
