@@ -189,7 +189,7 @@ class WheelRailPair:
         u_lo, u_hi = self._u_range
         for _ in range(_NEWTON_STEPS):
             U, _, dU, _, _ = self._rotated(u)
-            u = np.clip(u - (U - target) / dU, u_lo, u_hi)
+            u = np.minimum(np.maximum(u - (U - target) / dU, u_lo), u_hi)   # np.clip, without its overhead
         _, Z, dU, dZ, ddw = self._rotated(u)
         b = Z - self._z_top
         db = -dZ / dU
