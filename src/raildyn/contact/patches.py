@@ -81,8 +81,9 @@ def wheel_lattice(pair) -> tuple[np.ndarray, int]:
     wheel coordinates y_w = n STEP + _NEAR[i], n the lattice number, i the refinement's offset;
     i = _NODE: the lattice sample): rows (n - first) (REFINE + 1) + i of an array (m, 2), and
     ``first``. Computed once per pair (with the profile table, as the samples would be: the same
-    values), so that a sample looks up the rail alone: the S-curve's patches 40 -> 26 us per
-    evaluation."""
+    values), so that a sample looks up the rail alone: the kernel about a third faster on 3,000
+    calls captured from the S-curve (8 wheels, 520 samples each; 52-75 -> 31-44 us in alternating
+    runs)."""
     if pair not in _LATTICES:
         first = -int(np.ceil(max(abs(v) for v in pair.wheel_domain) / STEP)) - 1
         y = ((np.arange(first, 1 - first) * STEP)[:, None] + _NEAR[None, :]).ravel()
