@@ -72,23 +72,24 @@ _HALF = int(round(REACH / STEP))                   # samples on either side of a
 _NEAR = np.linspace(-1.0, 1.0, REFINE + 1) * STEP  # the refinement's samples about a hump's
 _NODE = REFINE // 2                                # the offset of the lattice sample itself
 assert _NEAR[_NODE] == 0.0
-#: per pair, :func:`wheel_lattice`'s table
+#: per pair, :func:`wheel_lattice`'s tables of the two sides
 _LATTICES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def wheel_lattice(pair) -> tuple[np.ndarray, int]:
-    """The wheel's f [m] and r' at every sample the kernel may take on the lattice (both sides'
-    wheel coordinates y_w = n STEP + _NEAR[i], n the lattice number, i the refinement's offset;
-    i = _NODE: the lattice sample): rows (n - first) (REFINE + 1) + i of an array (m, 2), and
-    ``first``. Computed once per pair (with the profile table, as the samples would be: the same
-    values), so that a sample looks up the rail alone: the kernel about a third faster on 3,000
-    calls captured from the S-curve (8 wheels, 520 samples each; 52-75 -> 31-44 us in alternating
-    runs)."""
-    if pair not in _LATTICES:
-        first = -int(np.ceil(max(abs(v) for v in pair.wheel_domain) / STEP)) - 1
-        y = ((np.arange(first, 1 - first) * STEP)[:, None] + _NEAR[None, :]).ravel()
-        _LATTICES[pair] = (_wheel_values(y, pair.wheel_table.kernel_arrays()), first)
-    return _LATTICES[pair]
+def wheel_lattice(pair, lo: float, hi: float) -> tuple[np.ndarray, int]:
+    """The wheel's f [m] and r' at every sample the kernel may take on the lattice of the side
+    whose wheel spans [lo, hi] [m] (y_w = n STEP + _NEAR[i], n the lattice number, i the
+    refinement's offset; i = _NODE: the lattice sample itself): rows (n - first) (REFINE + 1) + i
+    of an array (m, 2), 89 kB for S1002, and ``first``. Computed once per pair and side (with the
+    profile table, as the samples would be: the same values), so that a sample looks up the rail
+    alone: the kernel about a third faster on 3,000 calls captured from the S-curve (8 wheels,
+    520 samples each; 52-75 -> 31-44 us in alternating runs)."""
+    tables = _LATTICES.setdefault(pair, {})
+    if (lo, hi) not in tables:
+        first = int(np.floor(lo / STEP)) - 1
+        y = ((np.arange(first, int(np.ceil(hi / STEP)) + 2) * STEP)[:, None] + _NEAR[None, :]).ravel()
+        tables[lo, hi] = (_wheel_values(y, pair.wheel_table.kernel_arrays()), first)
+    return tables[lo, hi]
 
 
 @njit(cache=True, nogil=True)
@@ -122,7 +123,7 @@ def region_contacts(pair, config: Configuration, index, y_w) -> ContactPoints:
     return ContactPoints(config.size, *contacts(
         config.rotation(), config.lateral_displacement, config.vertical_position, config.side,
         np.ascontiguousarray(index, dtype=np.int64), np.ascontiguousarray(y_w, dtype=float), lo, hi,
-        wheel_lattice(pair), pair.wheel_table.kernel_arrays(), pair.window_means("wheel"),
+        wheel_lattice(pair, lo, hi), pair.wheel_table.kernel_arrays(), pair.window_means("wheel"),
         pair.rail_table.kernel_arrays(), pair.window_means("rail"), pair.rail_table.kernel_arrays("value"),
         pair.nominal_radius, CURVATURE_WINDOW, pair.wheel_domain, pair.rail_domain))
 

@@ -170,3 +170,34 @@ def test_diff_and_dist_give_the_same_contacts(side):
     np.testing.assert_array_equal(a.config, b.config)
     np.testing.assert_allclose(a.penetration, b.penetration, rtol=1e-8)
     np.testing.assert_allclose(a.rail, b.rail, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_the_wheel_lattice_changes_no_contact(side):
+    """patches.wheel_lattice holds the wheel's f and r' at the samples the kernel takes on its
+    lattice, looked up once: the contacts are those with the profile table read at every sample
+    (an empty lattice), to the bit, over the tread, the flange root and the flank."""
+    from raildyn.contact.pair import CURVATURE_WINDOW
+    from raildyn.contact.patches import contacts, wheel_lattice
+
+    rng = np.random.default_rng(12)
+    n = 2000
+    sign = 1.0 if side == "left" else -1.0
+    gy = sign * rng.uniform(-4 * MM, 10 * MM, n)
+    yaw, roll = rng.uniform(-10e-3, 10e-3, n), sign * rng.uniform(-3e-3, 3e-3, n)
+    diff = get_backend("DIFF")(PAIR)
+    gz = pressed(diff, gy, yaw, roll, rng.uniform(10e-6, 200e-6, n), side)
+    config = make_configuration(gy, yaw, roll, gz, side)
+    index, y_w = diff.region_seeds(config)
+    lo, hi = np.sort(config.side * np.array(PAIR.wheel_domain))
+
+    def found(lattice):
+        return contacts(config.rotation(), gy, gz, config.side, index, y_w, lo, hi, lattice,
+                        PAIR.wheel_table.kernel_arrays(), PAIR.window_means("wheel"), PAIR.rail_table.kernel_arrays(),
+                        PAIR.window_means("rail"), PAIR.rail_table.kernel_arrays("value"), PAIR.nominal_radius,
+                        CURVATURE_WINDOW, PAIR.wheel_domain, PAIR.rail_domain)
+
+    with_lattice, without = found(wheel_lattice(PAIR, lo, hi)), found((np.zeros((0, 2)), 10**9))
+    assert np.unique(with_lattice[0]).size > 0.9 * n and np.any(np.bincount(with_lattice[0]) > 1)
+    for a, b in zip(with_lattice, without):
+        np.testing.assert_array_equal(a, b)
