@@ -72,16 +72,31 @@ def _traced_root(rot, r, dr):
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
-def _slope_only(exact, rot, gy, y, r, dr, rail_slope):
-    """(F of eq (47), flagged) at y on the traced root (F NaN where not valid), with b' alone
-    (``rail_slope``: the rail table's arrays for its slope)."""
+def _rail_factors(rot, gy, y, r, dr):
+    """At y on the traced root (eq 46) of a wheel with r, r' there: the rail point Y (eq 35; NaN
+    where the root is not valid) and the two factors (A, B) of eq (47), F = A - sign(Y) b'(|Y|) B.
+    No look-ups: over a grid, the compiler vectorizes it (:func:`_grid_slopes`)."""
     x, Q, valid, rdr, _, _, _ = _traced_root(rot, r, dr)
-    if not valid or not Q > 0.0:
-        return np.nan, False
     g = rdr / Q
-    Y = gy + rot[3] * x + rot[4] * y - rot[5] * Q                  # eq (35)
+    Y = gy + rot[3] * x + rot[4] * y - rot[5] * Q if valid and Q > 0.0 else np.nan
+    return Y, rot[7] - rot[8] * g, rot[4] - rot[5] * g
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _slope_from(exact, Y, A, B, rail_slope):
+    """(F of eq (47), flagged) from :func:`_rail_factors`' (Y, A, B), with b' alone (``rail_slope``:
+    the rail table's arrays for its slope); F NaN where Y is."""
+    if np.isnan(Y):
+        return np.nan, False
     _, db, _, flagged = table_point_exact(abs(Y), rail_slope) if exact else polynomial_point(abs(Y), rail_slope)
-    return (rot[7] - rot[8] * g) - np.sign(Y) * db * (rot[4] - rot[5] * g), flagged   # eq (47)
+    return A - np.sign(Y) * db * B, flagged
+
+
+@njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _slope_only(exact, rot, gy, y, r, dr, rail_slope):
+    """(F of eq (47), flagged) at y on the traced root (F NaN where not valid), with b' alone."""
+    Y, A, B = _rail_factors(rot, gy, y, r, dr)
+    return _slope_from(exact, Y, A, B, rail_slope)
 
 
 @njit(cache=True, nogil=True)
@@ -92,27 +107,18 @@ def grid_room(size):
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _grid_slopes(exact, rot, gy, side, lo, hi, grid, r_grid, dr_grid, rail_slope, room):
-    """F of eq (47) at the grid nodes lo..hi-1, as :func:`_slope_only` there, into room[0]
-    (:func:`grid_room`; the others are scratch). Two passes: the traced root, the rail point Y and
-    the two factors of eq (47) at every node first (no look-ups: the compiler vectorizes it), then
-    b' at each Y; the same operations as :func:`_slope_only`, so the same values, in 13 instead of
-    30 ns a node (DIFF's hottest loop; as rows of one 2-D array, 18 ns)."""
+    """:func:`_slope_only` at the grid nodes lo..hi-1 into room[0] (:func:`grid_room`; the others
+    are scratch), in two passes: :func:`_rail_factors` at every node, then b' at each Y. 13
+    instead of 30 ns a node, the same values (DIFF's hottest loop; with the scratch as rows of one
+    2-D array, 18 ns)."""
     values, Y, A, B = room
     # the entries as locals: the stores below could alias the array, and its reloads would keep
     # the compiler from vectorizing
     entries = (rot[0], rot[1], rot[2], rot[3], rot[4], rot[5], rot[6], rot[7], rot[8], rot[9], rot[10])
     for j in range(lo, hi):
-        r, dr = r_grid[j], side * dr_grid[j]
-        x, Q, valid, rdr, _, _, _ = _traced_root(entries, r, dr)
-        g = rdr / Q
-        Y[j] = gy + entries[3] * x + entries[4] * (side * grid[j]) - entries[5] * Q if valid and Q > 0.0 else np.nan
-        A[j], B[j] = entries[7] - entries[8] * g, entries[4] - entries[5] * g   # the factors of eq (47)
+        Y[j], A[j], B[j] = _rail_factors(entries, gy, side * grid[j], r_grid[j], side * dr_grid[j])
     for j in range(lo, hi):
-        if np.isnan(Y[j]):
-            values[j] = np.nan
-            continue
-        _, db, _, _ = table_point_exact(abs(Y[j]), rail_slope) if exact else polynomial_point(abs(Y[j]), rail_slope)
-        values[j] = A[j] - np.sign(Y[j]) * db * B[j]
+        values[j] = _slope_from(exact, Y[j], A[j], B[j], rail_slope)[0]
 
 
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
