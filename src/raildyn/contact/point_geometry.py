@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from ..borrow import borrowed
-from ..profiles.table import table_point, table_point_exact
+from ..profiles.table import polynomial_point, table_point_exact
 from ..rotation import rz_rx_into
 
 
@@ -23,7 +23,7 @@ from ..rotation import rz_rx_into
 def profile_at(table, y):
     """(f, f', f'') of a left-side table mirrored about 0 (pair.py's _mirrored) at y, with the
     exact fallback where the cell asks for it."""
-    f, df, ddf, flagged = table_point(abs(y), table)
+    f, df, ddf, flagged = polynomial_point(abs(y), table)
     if flagged:
         f, df, ddf, _ = table_point_exact(abs(y), table)
     return f, np.sign(y) * df, ddf
@@ -36,7 +36,7 @@ def _window_mean(mean, y, window, lo, hi):
     from the profile table's f'; ``mean``: pair.window_means' (both tables' arrays)."""
     means, slopes = mean
     u = abs(y)
-    g, _, _, flagged = table_point(u, means)
+    g, _, _, flagged = polynomial_point(u, means)
     if flagged or not g == g:                   # a cell it misses, or outside it
         a, b = max(u - window, lo), min(u + window, hi)
         g = (profile_at(slopes, b)[1] - profile_at(slopes, a)[1]) / (b - a)

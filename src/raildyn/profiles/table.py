@@ -15,8 +15,9 @@ inside the section and carried to the join by a third-order Taylor step (f''' fr
 profiles' sections do not meet exactly (UIC60's arcs leave 84 nm steps in w), so an exact
 function that inverts a coordinate change (the rail's b(y_r)) is meaningless within a few nm
 of a join. Runs of cells whose polynomial misses f' (below) are laid out again as sections of
-cells 8 times narrower, and what still misses 8 times narrower again (2.5 um, then 312 nm: the
-rail's gauge corner, where |b'| rises to 40 at 1/40 and to 210 at 1/20, and its field-side end).
+cells 8 times narrower, and what still misses, twice more, 8 times narrower again (2.5 um, 312
+nm, then 39 nm: the rail's gauge corner, where |b'| rises to 40 at 1/40 and to 210 at 1/20, and
+its field-side end).
 Cells where a polynomial still misses the exact function at any of 7 points of the cell by
 more than 1e-12 m in f, 1e-9 (1 + |f'|) in f' or 1e-3 (1 + |f''|) in f'' -- where the profile
 turns steeply, e.g. into a flank or to a vertical flange back -- are evaluated by the exact
@@ -36,9 +37,13 @@ from numba import njit, objmode
 #: the join), so that they are that section's one-sided values even where the caller's change of
 #: coordinates is ill-defined next to the join
 _ONE_SIDED = 1e-7
-#: how many times smaller the cells of a steep turn are, per level of refinement, and the levels
+#: how many times smaller the cells of a steep turn are, per level of refinement, and the levels.
+#: The third level (39 nm) takes the exact calls of NN's contact quantities at 1/20 from 30 to 2
+#: per 1e5 Table 9 configurations (the window means' ends in UIC60's last 5 um before its
+#: near-vertical gauge-face end), TABLE's from 24 to 1: a tenth of NN's kernel time at 1/20 (each
+#: call 0.15-0.25 ms), the tables 2-40 % larger (the rail's window means at 1/20: 0.42 MB)
 _REFINE = 8
-_LEVELS = 2
+_LEVELS = 3
 #: [m] the widest cells. 20 um: the wheel's table 0.43 MB, the rail's 0.26 MB, together within
 #: one core's 1 MB L2 cache (at 5 um, 1.7 and 1.0 MB: NN's kernel waited for memory at the first
 #: look-up of every point, and took 15-20 % longer); the quintic's error in f grows as step^6 but
@@ -242,8 +247,10 @@ def _pack(lo, hi, joins, start, step, last, offset, flags, coefficients, key, en
 @njit(cache=True, nogil=True, inline="always")
 def polynomial_point(x, table):
     """(f, f', f'', flagged) of a table's polynomials at one point x (NaN and False outside),
-    inlined into its caller: :func:`table_point`'s body, which the hottest loop (DIFF's grid of F)
-    calls directly; elsewhere table_point is a call (each inlined copy adds compile time);
+    inlined into its caller: :func:`table_point`'s body, which the hot loops call directly (DIFF's
+    grid of F; point_geometry.profile_at, which NN's polish calls twice per Newton step, and its
+    window means: NN's kernel 7-9 % faster than with a call); elsewhere table_point is a call
+    (each inlined copy adds compile time);
     ``table`` (packed array, kind) from :meth:`HermiteTable.kernel_arrays`; ``flagged`` where
     the cell hands that kind to the exact function."""
     packed, kind = table

@@ -10,6 +10,7 @@ from raildyn.contact import WheelRailPair, point_geometry
 from raildyn.contact.pair import CURVATURE_WINDOW
 from raildyn.contact.window import window_mean_table
 from raildyn.profiles.table import HermiteTable
+from raildyn.units import MM
 
 W = CURVATURE_WINDOW
 
@@ -74,5 +75,7 @@ def test_standard_profiles_means_match_their_sections(laying_angle, part):
     held = np.isfinite(values) & ~flagged
     assert held.mean() > 0.95
     assert np.all(np.abs(values[held] - truth[finite][held]) <= 1e-9 * (1 + np.abs(truth[finite][held])))
-    # the cells the table hands back: beside the hard cells of the profile's own table
-    assert table.exact_cells("value")[0].size < 40
+    # the cells the table hands back: beside the hard cells of the profile's own table, under
+    # 0.1 mm in all (of a domain of 75 mm or more; their number depends on the refinement)
+    start, end = table.exact_cells("value")
+    assert np.sum(end - start) < 0.1 * MM
