@@ -2,7 +2,9 @@
 (with DIFF beside it), the share handed to DIFF and the floor it sets, the parts of a batched call
 (the compiled kernels of nn_polish.py on one thread), and (--train) the training time of one
 laying angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train]`. Times are the
-best of several runs (wall time; the batched call runs on diff.in_blocks' threads).
+best of several runs (wall time; the batched call runs on diff.in_blocks' threads, and its
+line gives the CPU time of its best run too: their ratio is how much of the second core that
+run had, which on this shared machine varies from about 1.2 to 1.9 from one run to the next).
 
 Targets (issue 6): one online call <= 20 us, <= 0.5 us per configuration batched over 1e5;
 full training of one laying angle <= 15 min on one core.
@@ -35,10 +37,11 @@ def main() -> None:
     networks_only = NeuralNetwork(pair, newton_steps=0)
     gy, yaw, roll = table_9_sample(100_000, seed=1)
     for name, backend in (("NN", nn), ("NN, newton_steps=0", networks_only)):
-        batched = best_time(lambda: backend.find(gy, yaw, roll), 3) / gy.size
+        wall, cpu = min(wall_and_cpu(lambda: backend.find(gy, yaw, roll)) for _ in range(3))
         single = best_time(lambda: [backend.find(gy[i], yaw[i], roll[i]) for i in range(200)], 3) / 200
-        print(f"{name:>20}: batched over {gy.size} configurations {batched * 1e6:8.3f} us/configuration; "
-              f"one online call {single * 1e6:8.1f} us")
+        print(f"{name:>20}: batched over {gy.size} configurations {wall / gy.size * 1e6:8.3f} us/configuration "
+              f"(CPU {cpu / gy.size * 1e6:.3f} us: {cpu / wall:.2f} cores busy on average); one online call "
+              f"{single * 1e6:8.1f} us")
     n = 10_000
     diff_batched = best_time(lambda: diff.find(gy[:n], yaw[:n], roll[:n]), 1) / n
     print(f"{'DIFF':>20}: batched over {n} configurations {diff_batched * 1e6:8.1f} us/configuration")
@@ -74,6 +77,13 @@ def main() -> None:
         _, report = train_model(pair)
         print(f"training (DIFF data cached): {time.perf_counter() - start:.0f} s; "
               + ", ".join(f"k={k}: {row['result'].epochs} epochs {row['result'].seconds:.0f} s" for k, row in report.items()))
+
+
+def wall_and_cpu(function) -> tuple[float, float]:
+    """The wall time and the CPU time of all the process's threads [s] of one call."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    function()
+    return time.perf_counter() - wall, time.process_time() - cpu
 
 
 if __name__ == "__main__":
