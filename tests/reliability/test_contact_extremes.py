@@ -17,6 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from raildyn.contact import WheelRailPair, backend_for, backend_names
+from raildyn.contact.base import MAX_ANGLE, checked_configuration, make_configuration
 from raildyn.errors import ContactError
 
 BACKENDS = backend_names()
@@ -112,3 +113,28 @@ def test_a_wheelset_turned_far_around_is_refused(pair, method, yaw):
     # over the right rail): every backend refuses, rather than returning points on the other rail
     with pytest.raises(ContactError, match=r"yaw = .* rad is outside the contact search's range"):
         backend_for(method, pair).find([0.0], [yaw], [0.0])
+
+
+@pytest.mark.parametrize("angle", ["yaw", "roll"])
+def test_the_angle_limit_holds_to_its_value_for_single_and_many_configurations(angle):
+    """|yaw| and |roll| up to MAX_ANGLE are searched, a hair beyond is refused, alike for one
+    configuration (a scalar fast path), for arrays and for the dynamics' checked rows."""
+    for value, allowed in ((MAX_ANGLE, True), (-MAX_ANGLE, True), (np.nextafter(MAX_ANGLE, 1.0), False),
+                           (-np.nextafter(MAX_ANGLE, 1.0), False)):
+        inputs = {"lateral_displacement": 0.0, "yaw": 0.0, "roll": 0.0, "vertical_position": None, "side": "left"}
+        for single in (True, False):
+            inputs[angle] = value if single else np.array([0.0, value, 0.0])
+            if not single:
+                inputs["lateral_displacement"] = np.zeros(3)
+            if allowed:
+                assert make_configuration(**inputs).size == (1 if single else 3)
+            else:
+                with pytest.raises(ContactError, match=rf"^{angle} = .* rad is outside the contact search's range"):
+                    make_configuration(**inputs)
+        rows = np.zeros((4, 3))
+        rows[1 if angle == "yaw" else 2, 1] = value
+        if allowed:
+            assert checked_configuration(rows, "right").size == 3
+        else:
+            with pytest.raises(ContactError, match=rf"^{angle} = "):
+                checked_configuration(rows, "right")

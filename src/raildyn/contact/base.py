@@ -28,6 +28,7 @@ import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from ..errors import ContactError, OptionError
 from ..rotation import rz_rx
@@ -235,13 +236,17 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
         return _configuration(np.array(arrays, dtype=float).reshape(len(arrays), 1), SIDES[side])
     try:
         arrays = [np.asarray(a, dtype=float) for a in arrays]
-        shapes = {a.shape for a in arrays}          # alike, the common case: np.broadcast_shapes takes 2 us
-        shape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*(a.shape for a in arrays))
+        shapes = {a.shape for a in arrays}
+        alike = len(shapes) == 1                    # the common case: np.broadcast_shapes takes 2 us
+        shape = shapes.pop() if alike else np.broadcast_shapes(*(a.shape for a in arrays))
     except (ValueError, TypeError) as exc:
         raise ContactError(f"contact inputs cannot be combined: {exc}") from None
-    block = np.empty((len(arrays),) + shape)                 # one copy; its rows are the inputs
-    for i, a in enumerate(arrays):
-        block[i] = a
+    if alike:
+        block = np.array(arrays)                    # one copy; its rows are the inputs
+    else:
+        block = np.empty((len(arrays),) + shape)
+        for i, a in enumerate(arrays):
+            block[i] = a
     return checked_configuration(block.reshape(len(arrays), block[0].size), side)
 
 
@@ -249,6 +254,8 @@ def checked_configuration(rows: np.ndarray, side: str) -> Configuration:
     """The configurations of rows (3 or 4, n) of floats: Gy, yaw, roll [m, rad, rad] and, with a
     fourth row, Gz [m], checked as :func:`make_configuration` checks them (finite, |yaw|, |roll|
     <= MAX_ANGLE); ``side`` "left" or "right"."""
+    if _all_valid(rows, MAX_ANGLE):
+        return _configuration(rows, SIDES[side])
     names = ["lateral_displacement", "yaw", "roll", "vertical_position"]
     if not np.isfinite(rows).all():
         for name, a in zip(names, rows):
@@ -262,6 +269,20 @@ def checked_configuration(rows: np.ndarray, side: str) -> Configuration:
                 raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= "
                                    f"{MAX_ANGLE} rad (a wheelset turned this far is off the track)")
     return _configuration(rows, SIDES[side])
+
+
+@njit(cache=True)
+def _all_valid(rows, max_angle):
+    """Whether every entry of rows (3 or 4, n) is finite and |yaw|, |roll| (rows 1, 2) <=
+    max_angle [rad]: :func:`checked_configuration`'s checks in one compiled pass (the two numpy
+    reductions took 3-4 us of a call on 8 configurations)."""
+    for i in range(rows.shape[0]):
+        angle = i == 1 or i == 2
+        for c in range(rows.shape[1]):
+            value = abs(rows[i, c])
+            if not value < np.inf or angle and not value <= max_angle:
+                return False
+    return True
 
 
 def _configuration(rows: np.ndarray, side: float) -> Configuration:

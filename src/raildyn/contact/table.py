@@ -67,6 +67,7 @@ import numpy as np
 from numba import njit
 
 from ..borrow import borrowed
+from ..prefetch import prefetch
 from . import nn_polish, point_geometry
 from .base import (Configuration, ContactBackend, ContactPoints, backend_for, diff_points, register,
                    surface_arguments, vertical_gaps, with_diff_seeds)
@@ -99,6 +100,11 @@ _EDGE = 1e-12
 #: TABLE found exactly DIFF's minima in all of them. (3 mm would do for the default steps only,
 #: and saves about a tenth of a transition cell's time)
 _LOCAL_REACH = 5e-3
+#: configurations whose table lines are asked for (raildyn/prefetch.py) before the first of them is
+#: looked up, so that their trips to memory overlap: an online call of 8 dynamics-like
+#: configurations 12-40 % faster at the median, 1e5 of them batched 6-20 % (alternating with and
+#: without it in one process; stages of 8 and 32 gave about the same); the points the same to the bit
+_PREFETCH_STAGE = 16
 
 
 @njit(cache=True, nogil=True)
@@ -351,6 +357,30 @@ def interpolated_minima(table, i, t, j, p, k, q):
     return values.reshape((i.size, width, 2)), count
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _prefetch_cell(table, gy, yaw, roll):
+    """Ask for the cache lines :func:`table_minima` reads for the configuration (Gy, |alpha|,
+    beta) of the stored half (the left wheel): its cell's interpolation and count flags and the
+    records of the 16 nodes :func:`_interpolate` may read (a transition cell's corners among
+    them); nothing outside the table."""
+    on_gy, i, _ = _locate(table, 0, gy)
+    on_yaw, j, _ = _locate(table, 1, yaw)
+    on_roll, k, _ = _locate(table, 2, roll)
+    if not (on_gy and on_yaw and on_roll):
+        return
+    size_gy, size_yaw, size_roll, width = int(table[2]), int(table[5]), int(table[8]), int(table[9])
+    counts, uniform, cubic, minima = _parts(table)
+    prefetch(table, uniform + (i * (size_yaw - 1) + j) * (size_roll - 1) + k)
+    prefetch(table, counts + (i * size_yaw + j) * size_roll + k)
+    for dj in range(2):
+        prefetch(table, cubic + (i * size_yaw + j + dj) * size_roll + k)
+        for a in range(4):
+            node_gy = min(max(i - 1 + a, 0), size_gy - 1)
+            node = minima + ((node_gy * size_yaw + j + dj) * size_roll + k) * 2 * width
+            prefetch(table, node)                   # the nodes at k and k + 1: 4 width floats
+            prefetch(table, node + 4 * width - 1)
+
+
 @njit(cache=True, nogil=True, error_model="numpy", inline="always")
 def _corner_minima(table, i, j, k, near):
     """The stored y_w [m] of the minima at the 8 corner nodes of cell (i, j, k) of the packed
@@ -389,6 +419,9 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
     near, R, rot, room = np.empty(8 * width), np.empty((3, 3)), np.empty(11), grid_room(search[0].size)
     count = 0
     for c in range(first, last):
+        if (c - first) % _PREFETCH_STAGE == 0:
+            for d in range(c, min(c + _PREFETCH_STAGE, last)):
+                _prefetch_cell(table, side * gy[d], abs(yaw[d]), side * roll[d])
         on_gy, i, t = _locate(table, 0, side * gy[c])
         on_yaw, j, p = _locate(table, 1, abs(yaw[c]))
         on_roll, k, q = _locate(table, 2, side * roll[c])

@@ -1,0 +1,46 @@
+"""A hint to the processor to fetch an array element's cache line now, for compiled loops whose
+look-ups of a large table would otherwise wait for memory one after the other.
+
+:func:`prefetch` compiles to LLVM's ``llvm.prefetch`` (a read, kept in all cache levels): it
+neither waits nor faults, so a loop can ask for the lines a whole group of configurations will
+read, then read them while they arrive together. Used by TABLE's look-up (contact/table.py),
+whose 16-25 MB table lies far beyond one core's 1 MB L2 cache: there every configuration's 16
+nodes cost a trip to memory (about 130-160 ns on this machine, whose shared L3 cache is of
+little help), and an online call of 8 configurations made those trips nearly one after another.
+"""
+
+from __future__ import annotations
+
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic, overload
+
+
+def prefetch(array, index) -> None:
+    """Ask for the cache line of ``array[index]`` (a 1-D array, an integer index; any index
+    inside it), in compiled code; nothing in Python."""
+
+
+@intrinsic
+def _prefetch(typingctx, array, index):
+    if not (isinstance(array, types.Array) and array.ndim == 1 and isinstance(index, types.Integer)):
+        return None
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, value=args[0])
+        pointer = builder.bitcast(cgutils.get_item_pointer(context, builder, signature.args[0], ary, [args[1]]),
+                                  ir.IntType(8).as_pointer())
+        int32 = ir.IntType(32)
+        function = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [pointer.type, int32, int32, int32]), "llvm.prefetch.p0")
+        builder.call(function, [pointer, int32(0), int32(3), int32(1)])      # read, keep everywhere, data
+        return context.get_dummy_value()
+
+    return types.none(array, index), codegen
+
+
+
+@overload(prefetch, inline="always")
+def _prefetch_overload(array, index):
+    return lambda array, index: _prefetch(array, index)
