@@ -40,7 +40,6 @@ def _prefetch(typingctx, array, index):
     return types.none(array, index), codegen
 
 
-
 @overload(prefetch, inline="always")
 def _prefetch_overload(array, index):
     return lambda array, index: _prefetch(array, index)
