@@ -14,16 +14,13 @@ from __future__ import annotations
 from llvmlite import ir
 from numba import types
 from numba.core import cgutils
-from numba.extending import intrinsic, overload
-
-
-def prefetch(array, index) -> None:
-    """Ask for the cache line of ``array[index]`` (a 1-D array, an integer index; any index
-    inside it), in compiled code; nothing in Python."""
+from numba.extending import intrinsic
 
 
 @intrinsic
-def _prefetch(typingctx, array, index):
+def prefetch(typingctx, array, index):
+    """Ask for the cache line of ``array[index]`` (a 1-D array, an integer index inside it), in
+    compiled code."""
     if not (isinstance(array, types.Array) and array.ndim == 1 and isinstance(index, types.Integer)):
         return None
 
@@ -38,8 +35,3 @@ def _prefetch(typingctx, array, index):
         return context.get_dummy_value()
 
     return types.none(array, index), codegen
-
-
-@overload(prefetch, inline="always")
-def _prefetch_overload(array, index):
-    return lambda array, index: _prefetch(array, index)

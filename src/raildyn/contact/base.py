@@ -254,21 +254,23 @@ def checked_configuration(rows: np.ndarray, side: str) -> Configuration:
     """The configurations of rows (3 or 4, n) of floats: Gy, yaw, roll [m, rad, rad] and, with a
     fourth row, Gz [m], checked as :func:`make_configuration` checks them (finite, |yaw|, |roll|
     <= MAX_ANGLE); ``side`` "left" or "right"."""
-    if _all_valid(rows, MAX_ANGLE):
-        return _configuration(rows, SIDES[side])
-    names = ["lateral_displacement", "yaw", "roll", "vertical_position"]
-    if not np.isfinite(rows).all():
-        for name, a in zip(names, rows):
-            if not np.isfinite(a).all():
-                bad = a[~np.isfinite(a)][0]
-                raise ContactError(f"{name} = {bad} is not a finite number; contact detection needs finite inputs")
-    if rows.shape[1] and np.abs(rows[1:3]).max() > MAX_ANGLE:
-        for name, a in zip(("yaw", "roll"), rows[1:3]):
-            if np.abs(a).max() > MAX_ANGLE:
-                bad = a[np.argmax(np.abs(a))]
-                raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= "
-                                   f"{MAX_ANGLE} rad (a wheelset turned this far is off the track)")
+    if not _all_valid(rows, MAX_ANGLE):
+        _refuse(rows)
     return _configuration(rows, SIDES[side])
+
+
+def _refuse(rows: np.ndarray) -> None:
+    """The ContactError naming the first input of rows (as :func:`checked_configuration`'s) that
+    :func:`_all_valid` refuses: a non-finite number, else an angle beyond MAX_ANGLE."""
+    for name, a in zip(["lateral_displacement", "yaw", "roll", "vertical_position"], rows):
+        if not np.isfinite(a).all():
+            bad = a[~np.isfinite(a)][0]
+            raise ContactError(f"{name} = {bad} is not a finite number; contact detection needs finite inputs")
+    for name, a in zip(("yaw", "roll"), rows[1:3]):
+        if np.abs(a).max() > MAX_ANGLE:
+            bad = a[np.argmax(np.abs(a))]
+            raise ContactError(f"{name} = {bad:.6g} rad is outside the contact search's range |{name}| <= "
+                               f"{MAX_ANGLE} rad (a wheelset turned this far is off the track)")
 
 
 @njit(cache=True)

@@ -358,16 +358,10 @@ def interpolated_minima(table, i, t, j, p, k, q):
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _prefetch_cell(table, gy, yaw, roll):
-    """Ask for the cache lines :func:`table_minima` reads for the configuration (Gy, |alpha|,
-    beta) of the stored half (the left wheel): its cell's interpolation and count flags and the
-    records of the 16 nodes :func:`_interpolate` may read (a transition cell's corners among
-    them); nothing outside the table."""
-    on_gy, i, _ = _locate(table, 0, gy)
-    on_yaw, j, _ = _locate(table, 1, yaw)
-    on_roll, k, _ = _locate(table, 2, roll)
-    if not (on_gy and on_yaw and on_roll):
-        return
+def _prefetch_cell(table, i, j, k):
+    """Ask for the cache lines :func:`table_minima` reads in cell (i, j, k) of the packed
+    ``table``: the cell's interpolation and count flags and the records of the 16 nodes
+    :func:`_interpolate` may read (a transition cell's corners among them)."""
     size_gy, size_yaw, size_roll, width = int(table[2]), int(table[5]), int(table[8]), int(table[9])
     counts, uniform, cubic, minima = _parts(table)
     prefetch(table, uniform + (i * (size_yaw - 1) + j) * (size_roll - 1) + k)
@@ -417,17 +411,26 @@ def table_minima(first, last, gy, yaw, roll, side, table, search):
     uniform = _parts(table)[1]
     out = np.empty(2 * width)
     near, R, rot, room = np.empty(8 * width), np.empty((3, 3)), np.empty(11), grid_room(search[0].size)
+    # a stage's cells, fractions in them and whether inside the table, located before its look-ups
+    cells, fractions = np.empty((_PREFETCH_STAGE, 3), dtype=np.int64), np.empty((_PREFETCH_STAGE, 3))
+    inside = np.empty(_PREFETCH_STAGE, dtype=np.bool_)
     count = 0
     for c in range(first, last):
-        if (c - first) % _PREFETCH_STAGE == 0:
+        slot = (c - first) % _PREFETCH_STAGE
+        if slot == 0:
             for d in range(c, min(c + _PREFETCH_STAGE, last)):
-                _prefetch_cell(table, side * gy[d], abs(yaw[d]), side * roll[d])
-        on_gy, i, t = _locate(table, 0, side * gy[c])
-        on_yaw, j, p = _locate(table, 1, abs(yaw[c]))
-        on_roll, k, q = _locate(table, 2, side * roll[c])
-        if not (on_gy and on_yaw and on_roll):
+                e = d - c
+                on_gy, cells[e, 0], fractions[e, 0] = _locate(table, 0, side * gy[d])
+                on_yaw, cells[e, 1], fractions[e, 1] = _locate(table, 1, abs(yaw[d]))
+                on_roll, cells[e, 2], fractions[e, 2] = _locate(table, 2, side * roll[d])
+                inside[e] = on_gy and on_yaw and on_roll
+                if inside[e]:
+                    _prefetch_cell(table, cells[e, 0], cells[e, 1], cells[e, 2])
+        if not inside[slot]:
             handed[c - first] = 2
             continue
+        i, j, k = cells[slot, 0], cells[slot, 1], cells[slot, 2]
+        t, p, q = fractions[slot, 0], fractions[slot, 1], fractions[slot, 2]
         if table[uniform + (i * (size_yaw - 1) + j) * (size_roll - 1) + k] == 0.0:
             handed[c - first] = 1
             n = _corner_minima(table, i, j, k, near)
