@@ -26,7 +26,7 @@ import numpy as np
 
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
 from raildyn.contact import WheelRailPair, backend_names, get_backend
-from raildyn.contact import diff
+from raildyn.contact import threads
 from raildyn.contact.base import make_configuration
 from raildyn.contact.metrics import contact_counts, table_1_axes, table_9_sample, touching_height
 from raildyn.contact.patches import region_contacts
@@ -39,9 +39,9 @@ def main() -> None:
     parser.add_argument("--full", action="store_true", help="classify the whole Table 1 grid")
     parser.add_argument("--laying-angle", type=float, default=1 / 40)
     parser.add_argument("--methods", default=",".join(backend_names()), help="comma-separated backends to time")
-    parser.add_argument("--threads", type=int, default=diff._THREADS, help="threads sharing DIFF's large batches")
+    parser.add_argument("--threads", type=int, default=threads.THREADS, help="threads sharing DIFF's large batches")
     args = parser.parse_args()
-    diff._THREADS = args.threads
+    threads.THREADS = args.threads
     pair = WheelRailPair(laying_angle=args.laying_angle)
     print(f"{pair!r}; DIFF batches on {args.threads} thread(s)")
     gy, yaw, roll = table_9_sample(10000, seed=1)

@@ -2,7 +2,7 @@
 (with DIFF beside it), the share handed to DIFF and the floor it sets, the parts of a batched call
 (the compiled kernels of nn_polish.py on one thread), and (--train) the training time of one
 laying angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train]`. Times are the
-best of several runs (wall time; the batched call runs on diff.in_blocks' threads, and its
+best of several runs (wall time; the batched call runs on threads.in_blocks' threads, and its
 line gives the CPU time of its best run too: their ratio is how much of the second core that
 run had, which on this shared machine varies from about 1.2 to 1.9 from one run to the next).
 

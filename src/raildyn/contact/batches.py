@@ -1,7 +1,7 @@
 """The compiled backends' (NN, TABLE) batches: their kernels over blocks of configurations on
-threads (diff.in_blocks), and the contact points of all blocks in one set of arrays.
+threads (threads.in_blocks), and the contact points of all blocks in one set of arrays.
 
-One block (an online call, n <= diff.CHUNK) is answered by one kernel call that returns the
+One block (an online call, n <= threads.CHUNK) is answered by one kernel call that returns the
 fields of ContactPoints. A large batch runs in two rounds on the threads, so that no block's
 points are copied once more into the joined arrays (over 1e5 configurations that copy took a
 sixth of NN's batched time): first each block's minima and which of them are contact points
@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .base import ContactPoints
-from .diff import CHUNK, in_blocks, in_threads
+from .threads import CHUNK, in_blocks, in_threads
 from .point_geometry import write_points
 
 #: a block's leading fields from a "minima" kernel: the minima's configurations, p_w, (x_r, y_r),
@@ -34,7 +34,7 @@ def inputs(config) -> tuple:
 
 def block_results(kernel, inputs: tuple, arguments: tuple, n: int) -> list:
     """``kernel(first, last, *inputs, *arguments)`` (a kernel returning arrays) of the
-    configurations first..last-1 of n, over the blocks of diff.in_blocks (shared by threads): each
+    configurations first..last-1 of n, over the blocks of threads.in_blocks (shared by threads): each
     block's results, in order (one block at least)."""
     return in_blocks(lambda chunk: kernel(chunk.start, chunk.stop, *inputs, *arguments), n) or [
         kernel(0, 0, *inputs, *arguments)]

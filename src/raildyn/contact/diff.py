@@ -37,49 +37,17 @@ of eqs (50)-(54) is computed by :func:`~raildyn.contact.base.points_from_minima`
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from . import diff_search
 from .base import Configuration, ContactBackend, ContactPoints, columns, points_from_gaps, points_from_minima, register
+from .threads import in_blocks
 
 #: bump when DIFF's results change (it keys the cached DIFF-derived data, contact/cache.py);
 #: 2: roots beside the profiles' joins (_join_brackets); 3: the profile tables' 20 um cells
 #: (profiles/table.py STEP; minima moved by up to 6e-10 m, penetrations by 1e-13 m)
 REVISION = 3
 _JOIN_SAMPLES = 7           # samples of F over +-1.5 grid steps around each profile join
-CHUNK = 512                 # the fewest configurations per block of a batch (at most: one block)
-_THREADS = min(os.cpu_count() or 1, 4)  # threads sharing the blocks of a large batch
-_BLOCKS_PER_THREAD = 4      # blocks per thread (an uneven share costs at most about a quarter block)
-
-
-def chunks(n: int, size: int) -> list[slice]:
-    """Consecutive slices of at most ``size`` covering range(n)."""
-    return [slice(i, min(i + size, n)) for i in range(0, n, size)]
-
-
-def in_blocks(search, n: int) -> list:
-    """``search(chunk)`` of consecutive blocks of n configurations, the blocks shared by _THREADS
-    threads when there are several (the compiled searches release the GIL): _BLOCKS_PER_THREAD
-    blocks per thread, of at least CHUNK configurations (fewer calls into the kernels, each of
-    which takes the GIL to start and to return; NN over 1e5 configurations: 0.66 us per
-    configuration with blocks of 512, 0.57 with 12,500)."""
-    if n <= CHUNK:                                # one block (an online call): no slicing
-        return [search(slice(0, n))] if n else []
-    return in_threads(search, chunks(n, max(CHUNK, -(-n // (_BLOCKS_PER_THREAD * _THREADS)))))
-
-
-def in_threads(task, items) -> list:
-    """``task(item)`` of each of ``items``, in order, shared by _THREADS threads when there are
-    several items (the compiled tasks release the GIL)."""
-    items = list(items)
-    if len(items) > 1 and _THREADS > 1:
-        from concurrent.futures import ThreadPoolExecutor
-
-        with ThreadPoolExecutor(_THREADS) as pool:
-            return list(pool.map(task, items))
-    return [task(item) for item in items]
 
 
 def running_surface(pair, step: float) -> np.ndarray:

@@ -69,7 +69,8 @@ import numpy as np
 from ..errors import ContactError
 from . import dist_search
 from .base import Configuration, ContactPoints, columns, make_points, register
-from .diff import ScalarEquationBackend, in_blocks
+from .diff import ScalarEquationBackend
+from .threads import in_blocks
 
 _TABLE_SIZE = 20001         # samples of b' on the convex part of the rail (about 3.6 um apart)
 _CONVEX = -1e-3             # [1/m] b'' below this is convex (radius < 1 km); above 1e-3 concave

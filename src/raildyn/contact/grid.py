@@ -21,7 +21,8 @@ import numpy as np
 
 from ..errors import OptionError
 from .base import Configuration, ContactBackend, ContactPoints, points_from_minima, register
-from .diff import chunks, running_surface
+from .diff import running_surface
+from .threads import chunks
 from .surface import difference_surface
 
 #: grid nodes evaluated per block: about 150 bytes of temporaries each, so about 40 MB

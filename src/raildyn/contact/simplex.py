@@ -34,7 +34,8 @@ import numpy as np
 
 from ..errors import OptionError
 from .base import Configuration, ContactBackend, ContactPoints, points_from_minima, register
-from .diff import chunks, running_surface
+from .diff import running_surface
+from .threads import chunks
 from .grid import check_lengths
 from .surface import difference_surface
 

@@ -73,10 +73,10 @@ from .base import (Configuration, ContactBackend, ContactPoints, backend_for, di
                    surface_arguments, vertical_gaps, with_diff_seeds)
 from .batches import Batch, blocks, inputs
 from .cache import cached_arrays
-from .diff import chunks
 from .diff_search import configuration_minima, grid_room, grow, rotation_entries
 from .grid import check_lengths
 from .pair import CURVATURE_WINDOW
+from .threads import chunks
 from ..progress import TextProgress
 from ..rotation import rz_rx_into
 
