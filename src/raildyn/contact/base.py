@@ -125,6 +125,15 @@ class ContactPoints:
         if self.fallback is None:
             self.fallback = np.zeros(self.config.shape, dtype=bool)
 
+    @staticmethod
+    def from_groups(n_configurations: int, config, vectors, scalars, curvatures, fallback=None) -> "ContactPoints":
+        """The points of point_geometry.assemble_points' four groups: config (k,), wheel, rail,
+        normal (3, k, 3), penetration, contact_angle, rolling_radius (3, k), wheel_curvature,
+        rail_curvature (2, k, 2); each field a view of its group (indexed: unpacking a group by
+        iteration took as long as the arrays it saves numba boxing)."""
+        return ContactPoints(n_configurations, config, vectors[0], vectors[1], scalars[0], scalars[1], scalars[2],
+                             vectors[2], curvatures[0], curvatures[1], fallback)
+
     @property
     def size(self) -> int:
         return self.config.size
@@ -383,7 +392,7 @@ def points_from_gaps(pair: WheelRailPair, config: Configuration, index, wheel, r
     index, wheel, rail_xy, p_v = (np.ascontiguousarray(np.asarray(value)[order]) for value in (index, wheel, rail_xy, p_v))
     r, dr, b, db = (np.ascontiguousarray(np.asarray(value, dtype=float)[order]) for value in profiles)
     gz = config.vertical_position
-    return ContactPoints(config.size, *assemble_points(
+    return ContactPoints.from_groups(config.size, *assemble_points(
         0, index.astype(np.int64), wheel, rail_xy, p_v, r, dr, b, db, config.lateral_displacement if gz is None else gz,
         gz is not None, config.side, np.zeros(config.size, dtype=np.bool_), *surface_arguments(pair)))
 

@@ -2,7 +2,7 @@
 threads (threads.in_blocks), and the contact points of all blocks in one set of arrays.
 
 One block (an online call, n <= threads.CHUNK) is answered by one kernel call that returns the
-fields of ContactPoints. A large batch runs in two rounds on the threads, so that no block's
+fields of ContactPoints (in point_geometry.assemble_points' four groups). A large batch runs in two rounds on the threads, so that no block's
 points are copied once more into the joined arrays (over 1e5 configurations that copy took a
 sixth of NN's batched time): first each block's minima and which of them are contact points
 (point_geometry.chosen_points); then, the counts known, one set of arrays is allocated and each
@@ -21,8 +21,9 @@ from .point_geometry import write_points
 #: a block's leading fields from a "minima" kernel: the minima's configurations, p_w, (x_r, y_r),
 #: r, r', b, b', the rows of the contact points among them and their penetrations
 _STATE = 9
-#: the leading fields from a "points" kernel: those of ContactPoints (without fallback)
-_FIELDS = 9
+#: the leading fields from a "points" kernel: those of ContactPoints (without fallback) in the
+#: four groups of point_geometry.assemble_points
+_FIELDS = 4
 
 
 def inputs(config) -> tuple:
@@ -73,7 +74,8 @@ def _fields(total: int) -> tuple:
 
 class Batch:
     """A compiled backend's answer to the n configurations of ``config``: ``points_kernel``
-    (returning the _FIELDS fields of ContactPoints, then its extras: index arrays of configurations)
+    (returning the fields of ContactPoints in _FIELDS groups, then its extras: index arrays of
+    configurations)
     for one block, else ``minima_kernel`` (returning _STATE arrays, then the same extras) per block;
     both called as ``kernel(first, last, *inputs(config), *arguments)``. ``geometry``: the window
     means' tables, the curvature window and the domains (point_geometry.write_points')."""
@@ -94,7 +96,8 @@ class Batch:
         ContactPoints of the configurations the kernels did not answer, from DIFF)."""
         handed = [part for part in handed if part.size]
         if not self.written:
-            return ContactPoints.concatenate([ContactPoints(self.n, *self.results[0][:_FIELDS])] + handed, self.n)
+            return ContactPoints.concatenate([ContactPoints.from_groups(self.n, *self.results[0][:_FIELDS])] + handed,
+                                             self.n)
         other = ContactPoints.concatenate(handed, self.n) if handed else None
         counts = [result[7].size for result in self.results]
         rows = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(int)

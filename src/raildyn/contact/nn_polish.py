@@ -325,8 +325,9 @@ def find_points(first, last, gy, yaw, roll, gz, has_gz, side, model, classifier,
                 wheel, wheel_mean, rail, rail_mean, r0, window, wheel_domain, rail_domain):
     """The NN backend's contact points of configurations first..last-1 (Gy, alpha, beta and, with
     ``has_gz``, Gz): :func:`network_minima`, then point_geometry.assemble_points (its window means
-    read the ``_mean`` tables). Returns the fields of ContactPoints and the configurations the
-    networks do not answer (those with a point off the profiles among them), for DIFF."""
+    read the ``_mean`` tables). Returns the fields of ContactPoints (grouped as there) and the
+    configurations the networks do not answer (those with a point off the profiles among them),
+    for DIFF."""
     index, p_w, rail_xy, gap, r, dr, b, db, unusable = network_minima(
         first, last, gy, yaw, roll, side, model, classifier, tolerance, steps, offsets, max_step, wheel, rail, r0)
     points = assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_mean,

@@ -138,10 +138,9 @@ def contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable
     chosen per configuration so that its deepest minimum just touches (penetration 0 there,
     negative at the others) and every minimum is returned; with one only the overlapping ones
     are (eq 54). Configurations flagged in ``unusable`` (from ``first`` on), and those with a
-    point off the profiles (flagged here), have none. Returns the fields of ContactPoints
-    (config, wheel, rail, penetration, contact_angle, rolling_radius, normal, wheel_curvature,
-    rail_curvature), each configuration's points in the order of |y_r|; the tables' kernel arrays
-    and the curvature window as for :func:`point_geometry`."""
+    point off the profiles (flagged here), have none. Returns the fields of ContactPoints in
+    :func:`assemble_points`' four groups, each configuration's points in the order of |y_r|; the
+    tables' kernel arrays and the curvature window as for :func:`point_geometry`."""
     p_w, rail_xy, gap, r, dr, b, db = gaps(first, index, x, y, gy, yaw, roll, unusable, wheel, rail, r0)
     return assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, side, unusable, wheel_mean,
                            rail_mean, window, wheel_domain, rail_domain)
@@ -153,14 +152,20 @@ def assemble_points(first, index, p_w, rail_xy, gap, r, dr, b, db, gz, has_gz, s
     """The contact points of :func:`contact_points` from the wheel points p_w (m, 3), the rail
     points' (x_r, y_r) (m, 2), the vertical gaps p_v = D with Gz = 0 (m,) and r, r', b, b' (m,)
     there (:func:`vertical_gaps`) of configurations ``index`` (m,) (increasing): :func:`chosen_points`,
-    then :func:`write_points` into new arrays; the other arguments as there."""
+    then :func:`write_points` into new arrays. Returns the fields of ContactPoints in four groups
+    (base.ContactPoints.from_groups): config (count,), the vectors wheel, rail, normal (3, count, 3),
+    the scalars penetration, contact_angle, rolling_radius (3, count) and the curvatures of the
+    wheel and the rail (2, count, 2) -- numba boxes each array it returns for about 0.3 us, so an
+    online call returns four instead of nine; the other arguments as there."""
     chosen, penetration = chosen_points(first, index, rail_xy, gap, db, gz, has_gz, unusable)
     count = chosen.size
-    out = (np.empty(count, dtype=np.int64), np.empty((count, 3)), np.empty((count, 3)), np.empty(count),
-           np.empty(count), np.empty(count), np.empty((count, 3)), np.empty((count, 2)), np.empty((count, 2)))
+    config, vectors = np.empty(count, dtype=np.int64), np.empty((3, count, 3))
+    scalars, curvatures = np.empty((3, count)), np.empty((2, count, 2))
+    out = (config, vectors[0], vectors[1], scalars[0], scalars[1], scalars[2], vectors[2], curvatures[0],
+           curvatures[1])
     write_points(index, p_w, rail_xy, r, dr, b, db, chosen, penetration, side, wheel_mean, rail_mean, window,
                  wheel_domain, rail_domain, 0, np.empty(0, dtype=np.int64), out)
-    return out
+    return config, vectors, scalars, curvatures
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

@@ -458,7 +458,7 @@ def find_points(first, last, gy, yaw, roll, gz, has_gz, side, table, search, whe
                 window, wheel_domain, rail_domain):
     """TABLE's contact points of configurations first..last-1 (Gy, alpha, beta and, with
     ``has_gz``, Gz; batches.inputs): :func:`table_minima`, then point_geometry.contact_points.
-    Returns the fields of ContactPoints, then :func:`_handed`'s sets."""
+    Returns the fields of ContactPoints (grouped as there), then :func:`_handed`'s sets."""
     index, x, y, handed = table_minima(first, last, gy, yaw, roll, side, table, search)
     unusable = handed == 2
     points = point_geometry.contact_points(first, index, x, y, gy, yaw, roll, gz, has_gz, side, unusable, wheel,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from raildyn.contact import WheelRailPair, backend_for, batches, nn_polish, point_geometry
-from raildyn.contact.base import make_configuration, points_from_minima, rotation_matrix
+from raildyn.contact.base import ContactPoints, make_configuration, points_from_minima, rotation_matrix
 from raildyn.contact.classify import LineClassifier
 from raildyn.contact.diff_search import rotation_entries
 from raildyn.contact.metrics import table_9_sample, touching_height
@@ -98,10 +98,11 @@ def test_contact_points_are_base_points_from_minima(side, pressed):
     reference = points_from_minima(PAIR, config, index[keep], x[keep], y[keep])
     unusable = np.zeros(gy.size, dtype=bool)
     inputs = batches.inputs(config)
-    got = point_geometry.contact_points(0, index, x, y, *inputs, unusable, *_kernel_tables(PAIR))
+    got = ContactPoints.from_groups(gy.size, *point_geometry.contact_points(0, index, x, y, *inputs, unusable,
+                                                                           *_kernel_tables(PAIR)))
     assert unusable[7] and unusable.sum() == 1
-    for name, value in zip(FIELDS, got):
-        expected = getattr(reference, name)
+    for name in FIELDS:
+        value, expected = getattr(got, name), getattr(reference, name)
         assert value.shape == expected.shape
         assert np.allclose(value, expected, rtol=1e-14, atol=1e-15), name
     if pressed:
