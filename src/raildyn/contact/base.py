@@ -214,6 +214,11 @@ class ContactBackend:
 
     def find(self, lateral_displacement, yaw, roll, vertical_position=None, side: str = "left") -> ContactPoints:
         """Contact points for configurations (Gy [m], alpha [rad], beta [rad], Gz [m] or None)."""
+        rows = one_configuration(lateral_displacement, yaw, roll, vertical_position, side)
+        if rows is not None:                # an online call of one configuration
+            self.calls += 1
+            self.configurations += 1
+            return self._find_one(rows, SIDES[side])
         return self.find_configurations(make_configuration(lateral_displacement, yaw, roll, vertical_position, side))
 
     def find_configurations(self, config: Configuration) -> ContactPoints:
@@ -232,17 +237,21 @@ class ContactBackend:
     def _find_impl(self, config: Configuration) -> ContactPoints:
         raise NotImplementedError
 
+    def _find_one(self, rows: np.ndarray, side: float) -> ContactPoints:
+        """The contact points of one checked configuration, rows (3 or 4, 1) as
+        :func:`checked_configuration`'s, ``side`` +1 left, -1 right (the compiled backends answer
+        it without a Configuration)."""
+        return self._find_impl(_configuration(rows, side))
+
 
 def make_configuration(lateral_displacement, yaw, roll, vertical_position, side) -> Configuration:
     """Broadcast and check the inputs of a contact search."""
     if side not in SIDES:
         raise OptionError(f"{side!r} is not recognized in option 'side'. Possible values are {list(SIDES)}")
+    rows = one_configuration(lateral_displacement, yaw, roll, vertical_position, side)
+    if rows is not None:
+        return _configuration(rows, SIDES[side])
     arrays = [lateral_displacement, yaw, roll] + ([] if vertical_position is None else [vertical_position])
-    if (type(lateral_displacement) in _SCALARS and type(yaw) in _SCALARS and type(roll) in _SCALARS
-            and (vertical_position is None or type(vertical_position) in _SCALARS)
-            and math.isfinite(sum(arrays)) and abs(yaw) <= MAX_ANGLE and abs(roll) <= MAX_ANGLE):
-        # one configuration, valid by the checks below (an online call: its cost matters)
-        return _configuration(np.array(arrays, dtype=float).reshape(len(arrays), 1), SIDES[side])
     try:
         arrays = [np.asarray(a, dtype=float) for a in arrays]
         shapes = {a.shape for a in arrays}
@@ -257,6 +266,19 @@ def make_configuration(lateral_displacement, yaw, roll, vertical_position, side)
         for i, a in enumerate(arrays):
             block[i] = a
     return checked_configuration(block.reshape(len(arrays), block[0].size), side)
+
+
+def one_configuration(lateral_displacement, yaw, roll, vertical_position, side):
+    """The rows (3 or 4, 1) of one configuration given as numbers that pass
+    :func:`make_configuration`'s checks, else None (arrays, or inputs it refuses with its error):
+    an online call's shortcut, whose cost matters."""
+    if (type(lateral_displacement) in _SCALARS and type(yaw) in _SCALARS and type(roll) in _SCALARS
+            and (vertical_position is None or type(vertical_position) in _SCALARS) and side in SIDES):
+        values = ((float(lateral_displacement), float(yaw), float(roll)) if vertical_position is None else
+                  (float(lateral_displacement), float(yaw), float(roll), float(vertical_position)))
+        if math.isfinite(sum(values)) and abs(values[1]) <= MAX_ANGLE and abs(values[2]) <= MAX_ANGLE:
+            return np.array(values).reshape(len(values), 1)
+    return None
 
 
 def checked_configuration(rows: np.ndarray, side: str) -> Configuration:

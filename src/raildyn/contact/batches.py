@@ -33,6 +33,14 @@ def inputs(config) -> tuple:
     return gy, config.yaw, config.roll, gy if gz is None else gz, gz is not None, config.side
 
 
+def one(kernel, rows: np.ndarray, side: float, arguments: tuple) -> tuple:
+    """A "points" kernel's answer to one configuration, rows (3 or 4, 1) as
+    base.checked_configuration's, without a Configuration: its ContactPoints and its extras."""
+    has_gz = len(rows) == 4
+    results = kernel(0, 1, rows[0], rows[1], rows[2], rows[3] if has_gz else rows[0], has_gz, side, *arguments)
+    return ContactPoints.from_groups(1, *results[:_FIELDS]), results[_FIELDS:]
+
+
 def block_results(kernel, inputs: tuple, arguments: tuple, n: int) -> list:
     """``kernel(first, last, *inputs, *arguments)`` (a kernel returning arrays) of the
     configurations first..last-1 of n, over the blocks of threads.in_blocks (shared by threads): each

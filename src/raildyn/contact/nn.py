@@ -54,7 +54,7 @@ import numpy as np
 
 from ..errors import OptionError
 from . import nn_polish
-from .batches import Batch, blocks, inputs
+from .batches import Batch, blocks, inputs, one
 from .base import (Configuration, ContactBackend, ContactPoints, diff_points, register, surface_arguments,
                    with_diff_seeds)
 from .cache import pair_fingerprint
@@ -221,6 +221,10 @@ class NeuralNetwork(ContactBackend):
         batch = Batch(nn_polish.find_points, nn_polish.find_minima, config, self.kernel_arguments, self._surfaces)
         fallback = batch.extra(0)
         return batch.points([diff_points(self.pair, config, fallback, True)] if fallback.size else [])
+
+    def _find_one(self, rows: np.ndarray, side: float) -> ContactPoints:
+        points, (fallback,) = one(nn_polish.find_points, rows, side, self.kernel_arguments)
+        return super()._find_one(rows, side) if fallback.size else points
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where NN falls

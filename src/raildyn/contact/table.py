@@ -71,7 +71,7 @@ from ..prefetch import prefetch
 from . import nn_polish, point_geometry
 from .base import (Configuration, ContactBackend, ContactPoints, backend_for, diff_points, register,
                    surface_arguments, vertical_gaps, with_diff_seeds)
-from .batches import Batch, blocks, inputs
+from .batches import Batch, blocks, inputs, one
 from .cache import cached_arrays
 from .diff_search import configuration_minima, grid_room, grow, rotation_entries
 from .grid import check_lengths
@@ -275,6 +275,13 @@ class Table(ContactBackend):
         self._count(config.size, batch.extra(2).size, off_profiles, outside)
         return batch.points([diff_points(self.pair, config, subset, marked)
                              for subset, marked in ((off_profiles, False), (outside, True)) if subset.size])
+
+    def _find_one(self, rows: np.ndarray, side: float) -> ContactPoints:
+        points, (off_profiles, outside, transition) = one(find_points, rows, side, self.kernel_arguments)
+        if off_profiles.size or outside.size:                       # DIFF's, by the whole path
+            return super()._find_one(rows, side)
+        self._count(1, transition.size, off_profiles, outside)
+        return points
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
         """The overlapping minima's configurations and y_w [m] (eq 54), DIFF's where the table

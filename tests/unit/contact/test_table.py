@@ -172,3 +172,29 @@ def test_transition_cells_give_diffs_own_minima(setup, side):
         assert np.max(np.abs(ref.wheel - got.wheel)) < 1e-12
         assert np.max(np.abs(ref.penetration - got.penetration)) < 1e-12
     assert table.exact_configurations - before == 2 * gy.size
+
+
+def test_one_configuration_at_a_time_is_counted_as_in_a_batch(setup):
+    """An online call of one configuration (base.ContactBackend.find's shortcut) gives the points
+    and the tally of interpolated, exact and fall-back configurations of the same configurations
+    in one batch: inside the table, in transition cells, and beyond it (DIFF's, marked)."""
+    pair, table, diff = setup
+    gy, yaw, roll = sample(60, seed=21)
+    gy[:3], yaw[3] = 9 * MM, -0.006                                   # beyond the table
+    gz = pressed_in(diff, gy, yaw, roll, seed=22)
+    tallies = []
+    for alone in (False, True):
+        backend = Table(pair, **SMALL)
+        if alone:
+            points = [backend.find(gy[i], yaw[i], roll[i], gz[i]) for i in range(gy.size)]
+        else:
+            batch = backend.find(gy, yaw, roll, gz)
+            points = [batch.select(batch.config == i) for i in range(gy.size)]
+        tallies.append((backend.interpolated_configurations, backend.exact_configurations,
+                        backend.fallback_configurations, backend.configurations))
+        if alone:
+            for i, (one, many) in enumerate(zip(points, reference)):
+                assert np.array_equal(one.wheel, many.wheel) and np.array_equal(one.fallback, many.fallback), i
+        reference = points
+    assert tallies[0] == tallies[1]
+    assert tallies[0][2] == 4 and tallies[0][1] > 0 and tallies[0][3] == gy.size
