@@ -1,7 +1,9 @@
 """NN contact backend speed: one online call, batched per configuration over 1e5 configurations
 (with DIFF beside it), the share handed to DIFF and the floor it sets, the parts of a batched call
 (the compiled kernels of nn_polish.py on one thread), and (--train) the training time of one
-laying angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train]`. Times are the
+laying angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train] [--minutes M]`
+(--minutes: the batched and the one-call times sampled for M minutes, how often each is within
+its target; phases.py). Times are the
 best of several runs (wall time; the batched call runs on threads.in_blocks' threads, and its
 line gives the CPU time of its best run too: their ratio is how much of the second core that
 run had, which on this shared machine varies from about 1.2 to 1.9 from one run to the next).
@@ -18,6 +20,7 @@ import time
 import numpy as np
 
 from bench_contact_mechanics import best_time  # noqa: E402  (this folder is on sys.path)
+from phases import sample  # noqa: E402
 from raildyn.contact import WheelRailPair, backend_for, nn_polish, point_geometry
 from raildyn.contact.base import make_configuration, surface_arguments
 from raildyn.contact.batches import inputs
@@ -30,6 +33,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--laying-angle", type=float, default=1 / 40)
     parser.add_argument("--train", action="store_true", help="also time a full training (minutes)")
+    parser.add_argument("--minutes", type=float, default=0.0, help="sample NN's two times for this long")
     args = parser.parse_args()
     pair = WheelRailPair(laying_angle=args.laying_angle)
     print(f"{pair!r}")
@@ -70,6 +74,12 @@ def main() -> None:
     print("parts of a batched call (one thread):")
     for name, call in parts.items():
         print(f"  {name:<26} {best_time(call, 3) / gy.size * 1e6:8.3f} us/configuration")
+    if args.minutes:
+        print(f"NN sampled through this machine's phases ({args.minutes:g} min):")
+        sample({"batched over 1e5, per configuration": (lambda: best_time(lambda: nn.find(gy, yaw, roll), 3)
+                                                         / gy.size * 1e6, 0.5),
+                "one online call": (lambda: best_time(lambda: [nn.find(gy[i], yaw[i], roll[i]) for i in range(200)], 3)
+                                    / 200 * 1e6, 20.0)}, args.minutes)
     if args.train:
         from raildyn.contact.nn_training import train_model
 

@@ -8,9 +8,14 @@ A backend must implement one private method (numbered contract, after scipy's Od
    configuration each point belongs to). Methods that minimise the difference surface D of
    eq (34) only need to find its minima (x_w, y_w) and call :func:`points_from_minima`, which
    computes every quantity the force model needs the same way for all of them.
+2. (optional) ``_find_one(self, rows, side) -> ContactPoints`` — the same for one configuration
+   given as numbers, its checked rows (3 or 4, 1); by default ``_find_impl`` of its Configuration.
+   The compiled backends (NN, TABLE) answer it straight from their kernels: an online call's
+   cost is mostly such fixed work.
 
 The public :meth:`ContactBackend.find` checks and broadcasts the inputs, rejects NaN/inf with a
-:class:`~raildyn.errors.ContactError`, counts calls and configurations, and calls ``_find_impl``.
+:class:`~raildyn.errors.ContactError`, counts calls and configurations, and calls ``_find_impl``
+(``_find_one`` for one configuration given as numbers).
 Backends register by name with :func:`register`; :func:`get_backend` takes a name or a class.
 
 Sign conventions (paper section 2): auxiliary frame x along the track, y to the left, z up;

@@ -2,12 +2,14 @@
 threads (threads.in_blocks), and the contact points of all blocks in one set of arrays.
 
 One block (an online call, n <= threads.CHUNK) is answered by one kernel call that returns the
-fields of ContactPoints (in point_geometry.assemble_points' four groups). A large batch runs in two rounds on the threads, so that no block's
-points are copied once more into the joined arrays (over 1e5 configurations that copy took a
-sixth of NN's batched time): first each block's minima and which of them are contact points
-(point_geometry.chosen_points); then, the counts known, one set of arrays is allocated and each
-block writes its points into its own rows (point_geometry.write_points), leaving the rows of the
-configurations a backend hands to DIFF, whose points are put in last.
+fields of ContactPoints (in point_geometry.assemble_points' four groups); one configuration given
+as numbers (:func:`one`) without a Configuration. A large batch runs in two rounds on the
+threads, so that no block's points are copied once more into the joined arrays (over 1e5
+configurations that copy took a sixth of NN's batched time): first each block's minima and which
+of them are contact points (point_geometry.chosen_points); then, the counts known, one set of
+arrays is allocated and each block writes its points into its own rows
+(point_geometry.write_points), leaving the rows of the configurations a backend hands to DIFF,
+whose points are put in last.
 """
 
 from __future__ import annotations
@@ -83,10 +85,10 @@ def _fields(total: int) -> tuple:
 class Batch:
     """A compiled backend's answer to the n configurations of ``config``: ``points_kernel``
     (returning the fields of ContactPoints in _FIELDS groups, then its extras: index arrays of
-    configurations)
-    for one block, else ``minima_kernel`` (returning _STATE arrays, then the same extras) per block;
-    both called as ``kernel(first, last, *inputs(config), *arguments)``. ``geometry``: the window
-    means' tables, the curvature window and the domains (point_geometry.write_points')."""
+    configurations) for one block, else ``minima_kernel`` (returning _STATE arrays, then the same
+    extras) per block; both called as ``kernel(first, last, *inputs(config), *arguments)``.
+    ``geometry``: the window means' tables, the curvature window and the domains
+    (point_geometry.write_points')."""
 
     def __init__(self, points_kernel, minima_kernel, config, arguments: tuple, geometry: tuple):
         self.n, self.side, self.geometry = config.size, config.side, geometry

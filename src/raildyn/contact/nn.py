@@ -224,6 +224,7 @@ class NeuralNetwork(ContactBackend):
 
     def _find_one(self, rows: np.ndarray, side: float) -> ContactPoints:
         points, (fallback,) = one(nn_polish.find_points, rows, side, self.kernel_arguments)
+        # handed to DIFF (outside the ranges, k without a network): by the whole path, marked
         return super()._find_one(rows, side) if fallback.size else points
 
     def region_seeds(self, config: Configuration) -> tuple[np.ndarray, np.ndarray]:
