@@ -3,10 +3,9 @@
 (the compiled kernels of nn_polish.py on one thread), and (--train) the training time of one
 laying angle. Run `python benchmarks/bench_nn.py [--laying-angle 0.05] [--train] [--minutes M]`
 (--minutes: the batched and the one-call times sampled for M minutes, how often each is within
-its target; phases.py). Times are the
-best of several runs (wall time; the batched call runs on threads.in_blocks' threads, and its
-line gives the CPU time of its best run too: their ratio is how much of the second core that
-run had, which on this shared machine varies from about 1.2 to 1.9 from one run to the next).
+its target; phases.py). Times are the best of several runs (wall time; the batched call runs on
+threads.in_blocks' threads, and its line gives the CPU time of its best run too: their ratio is
+how many cores the run kept busy, 1.8-1.96 of 2 on 2026-12-20).
 
 Targets (issue 6): one online call <= 20 us, <= 0.5 us per configuration batched over 1e5;
 full training of one laying angle <= 15 min on one core.

@@ -27,10 +27,14 @@ def test_results_come_back_in_the_order_of_the_items(two_threads):
     assert threading.get_ident() not in seen        # the blocks ran on the pool, not on the caller
 
 
-def test_blocks_cover_every_configuration_once(two_threads):
+def test_blocks_cover_every_configuration_once_and_shrink(two_threads):
     for n in (0, 1, threads.CHUNK, threads.CHUNK + 1, 100_003):
         blocks = threads.in_blocks(lambda chunk: range(chunk.start, chunk.stop), n)
         assert [i for block in blocks for i in block] == list(range(n))
+        sizes = [len(block) for block in blocks]
+        assert sizes == sorted(sizes, reverse=True)                 # long blocks first, short ones last
+        assert n <= threads.CHUNK or min(sizes[:-1]) >= threads.CHUNK
+    assert len(threads.in_blocks(lambda chunk: chunk, 100_000)) > 2 * threads.THREADS
 
 
 def test_a_task_asking_for_threads_runs_its_items_in_turn(two_threads):
