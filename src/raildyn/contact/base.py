@@ -224,7 +224,8 @@ class ContactBackend:
             self.calls += 1
             self.configurations += 1
             return self._find_one(rows, SIDES[side])
-        return self.find_configurations(make_configuration(lateral_displacement, yaw, roll, vertical_position, side))
+        return self.find_configurations(_broadcast_configuration(lateral_displacement, yaw, roll, vertical_position,
+                                                                 side))
 
     def find_configurations(self, config: Configuration) -> ContactPoints:
         """Contact points for configurations already checked by :func:`make_configuration`."""
@@ -251,11 +252,17 @@ class ContactBackend:
 
 def make_configuration(lateral_displacement, yaw, roll, vertical_position, side) -> Configuration:
     """Broadcast and check the inputs of a contact search."""
-    if side not in SIDES:
-        raise OptionError(f"{side!r} is not recognized in option 'side'. Possible values are {list(SIDES)}")
     rows = one_configuration(lateral_displacement, yaw, roll, vertical_position, side)
     if rows is not None:
         return _configuration(rows, SIDES[side])
+    return _broadcast_configuration(lateral_displacement, yaw, roll, vertical_position, side)
+
+
+def _broadcast_configuration(lateral_displacement, yaw, roll, vertical_position, side) -> Configuration:
+    """:func:`make_configuration` of inputs that :func:`one_configuration` does not take (arrays,
+    or numbers it refuses: the errors are raised here)."""
+    if side not in SIDES:
+        raise OptionError(f"{side!r} is not recognized in option 'side'. Possible values are {list(SIDES)}")
     arrays = [lateral_displacement, yaw, roll] + ([] if vertical_position is None else [vertical_position])
     try:
         arrays = [np.asarray(a, dtype=float) for a in arrays]
