@@ -12,8 +12,11 @@ files, the submission, the runs, the summary):
    of these workers: with the one-off costs (this process's first scenario loads; each worker's
    import of raildyn and loading of the kernels, inside its first run's wall time);
 2. the same study again on the same cluster: the steady state of a study on a running cluster;
-3. the whole of ``raildyn sweep``'s work: the study with the local cluster started and stopped by
-   it.
+3. the study with the local cluster started and stopped by it, in this process (whose earlier
+   clusters left their workers' fork server running, cluster.py);
+4. the whole of ``raildyn sweep``'s work: the same in a new process (``--local-only``), which
+   imports Dask and raildyn's scenario, starts the fork server and the cluster, and checks the
+   runs' files for the first time in Study.run.
 
 Reported: the elapsed time, the sum of the runs' wall times (``wall_time [s]`` of summary.csv: each
 run on its worker, from writing its files to its last one, with its share of loading the kernels
@@ -29,6 +32,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -69,8 +74,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--duration", default="2 s", help="simulated time of each run")
+    parser.add_argument("--local-only", action="store_true", help="only the study with its own local cluster")
     args = parser.parse_args()
     import raildyn
+
+    if args.local_only:
+        with tempfile.TemporaryDirectory(prefix="raildyn-bench-study-") as folder:
+            _local(Path(folder), args, "in a new process, with the local cluster's start and stop")
+        return
     from raildyn.study.cluster import dask_client
 
     print(f"load average before: {' '.join(f'{v:.2f}' for v in os.getloadavg())} on {os.cpu_count()} cores")
@@ -82,10 +93,19 @@ def main() -> None:
                 start = time.perf_counter()
                 summary = raildyn.Study(study, out=Path(folder) / out, scheduler=address, say=lambda line: None).run()
                 _report(label, time.perf_counter() - start, summary, args.workers)
-        start = time.perf_counter()
-        summary = raildyn.Study(study, out=Path(folder) / "local", workers=args.workers, say=lambda line: None).run()
-        _report("with the local cluster's start and stop", time.perf_counter() - start, summary, args.workers)
+        _local(Path(folder), args, "with the local cluster's start and stop")
+    subprocess.run([sys.executable, __file__, "--local-only", "--workers", str(args.workers), "--duration",
+                    args.duration], check=True)
     print(f"load average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+
+
+def _local(folder: Path, args, label: str) -> None:
+    import raildyn
+
+    study = _study(folder, args.duration)
+    start = time.perf_counter()
+    summary = raildyn.Study(study, out=folder / "local", workers=args.workers, say=lambda line: None).run()
+    _report(label, time.perf_counter() - start, summary, args.workers)
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ import pytest
 from raildyn import Study, load_study
 from raildyn.cli import main
 from raildyn.plotting import RUN_FIGURES
+from raildyn.study.cluster import START_METHOD
 from raildyn.study.definition import read_study
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -174,6 +175,9 @@ def test_a_worker_killed_in_a_run_has_its_run_made_again_and_the_study_completes
     assert {name: worker.environ().get(name) for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS",
                                                           "MKL_NUM_THREADS", "NUMBA_NUM_THREADS")} == \
         dict.fromkeys(("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"), "1")
+    if START_METHOD == "forkserver":   # forked from multiprocessing's fork server, not spawned by the study's process
+        server = worker.parent()
+        assert server.pid != process.pid and "multiprocessing.forkserver" in " ".join(server.cmdline())
     worker.send_signal(signal.SIGKILL)
     out, err = process.communicate(timeout=600)
     assert process.returncode == 0, err

@@ -6,6 +6,15 @@
   NUMBA_NUM_THREADS set to 1 (the processes share the cores; a run's linear algebra is small), and
   inherits this process's environment (PYTHONPATH, NUMBA_CACHE_DIR). Its dashboard listens on a
   free port, printed when the cluster starts (the page needs bokeh installed).
+- Where the platform has it (POSIX), the worker processes are forked from a server process
+  (multiprocessing's ``forkserver``, Dask's ``distributed.worker.multiprocessing-method``) that
+  imported Dask and numpy once, instead of each being a new interpreter importing them; and a
+  forked worker ends without an interpreter's finalisation (freeing numba's kernels and LLVM took
+  0.4 s a worker). The server starts with this process's first local cluster, with the
+  environment above, and serves its later ones: it keeps the environment it started with, so a
+  variable this process changes afterwards does not reach their workers (Dask's note on
+  ``multiprocessing-method``). docs/performance.md has the measurements. Elsewhere (Windows) the
+  workers are spawned.
 - With ``scheduler`` (``tcp://host:8786``, or ``host:8786``) the study connects to a running
   cluster -- ``dask scheduler`` and ``dask worker ADDRESS --nthreads 1`` started by hand, or one
   of dask-jobqueue's batch-system clusters (an optional extra, not a dependency of raildyn). An
@@ -35,6 +44,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import multiprocessing
 import os
 import re
 import socket
@@ -50,6 +60,9 @@ CONNECT_TIMEOUT = 5.0
 #: the environment of the local cluster's worker processes
 WORKER_ENVIRONMENT = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                                              "NUMBA_NUM_THREADS")}
+#: how the local cluster's worker processes start (module docstring): forked from a server process
+#: where the platform has one (POSIX), else spawned
+START_METHOD = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
 _HOST_PORT = re.compile(r"^(?:tcp://)?\[?([^\[\]/]+?)\]?:(\d+)$")
 
 
@@ -161,7 +174,8 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         count = (os.cpu_count() or 1) if workers is None else workers
         spawn = {**dask.config.get("distributed.nanny.pre-spawn-environ"), **WORKER_ENVIRONMENT}
         with dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES,
-                              "distributed.nanny.pre-spawn-environ": spawn}), \
+                              "distributed.nanny.pre-spawn-environ": spawn,
+                              "distributed.worker.multiprocessing-method": START_METHOD}), \
                 _environment(WORKER_ENVIRONMENT), _ignoring_interrupts():
             cluster = LocalCluster(n_workers=count, threads_per_worker=1, processes=True, dashboard_address=":0",
                                    silence_logs=logging.ERROR)
