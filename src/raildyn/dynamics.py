@@ -108,7 +108,8 @@ def equations_of_motion(v, bodies, motion, force, moment, speed, dynamic_spin):
     for j in range(w):
         # gyroscopic moment of the spinning axle: -omega x (I_y spin a)
         cross_into(omega[wheelsets[j]], inertia[wheelsets[j], 1] * spin_speed[j] * axle[j], gyroscopic)
-        moment[wheelsets[j]] -= gyroscopic
+        for d in range(3):
+            moment[wheelsets[j], d] -= gyroscopic[d]
     out = np.zeros(12 * n + (w if dynamic_spin else 0))
     for i in range(n):
         F = frame[i]

@@ -106,15 +106,17 @@ def body_kinematics(t, q, v, spin, start, speed, bodies, alignment):
         arm = F[:, 1] * q[i, 1] + F[:, 2] * (height[i] + q[i, 2])
         position[i, 0], position[i, 1], position[i, 2] = x + arm[0], y + arm[1], arm[2]
         cross_into(omega_frame[i], arm, velocity[i])
-        velocity[i] += ds * F[:, 0] + F[:, 1] * v[i, 1] + F[:, 2] * v[i, 2]
+        for k in range(3):      # no array assigned into a slice (docs/architecture.md, compiled kernels)
+            velocity[i, k] += ds * F[k, 0] + F[k, 1] * v[i, 1] + F[k, 2] * v[i, 2]
         small_rotation_into(q[i, 3], q[i, 4], q[i, 5], rotation)
-        attitude[i] = F @ rotation
-        omega[i] = F @ v[i, 3:6]      # absolute, from its frame-axes components
+        np.dot(F, rotation, attitude[i])
+        np.dot(F, v[i, 3:6], omega[i])      # absolute, from its frame-axes components
     w = wheelsets.size
     axle, spin_speed = np.empty((w, 3)), np.empty(w)
     omega_total = omega.copy()
     for j in range(w):
-        axle[j] = attitude[wheelsets[j], :, 1]
         spin_speed[j] = speed / radius[j] + (spin[j] if spin.size else 0.0)
-        omega_total[wheelsets[j]] += spin_speed[j] * axle[j]
+        for k in range(3):
+            axle[j, k] = attitude[wheelsets[j], k, 1]
+            omega_total[wheelsets[j], k] += spin_speed[j] * axle[j, k]
     return BodyMotion(s, frame, kappa, omega_frame, position, velocity, attitude, omega, omega_total, axle, spin_speed)

@@ -339,9 +339,11 @@ def minima(R, gy, side, search):
         found = configuration_minima(rot, gy[c], side, everywhere, 0.0, search, room)
         while count + found.shape[0] > index.size:
             index, rows = grow(index, rows)
-        index[count:count + found.shape[0]] = c
-        rows[count:count + found.shape[0]] = found
-        count += found.shape[0]
+        for m in range(found.shape[0]):
+            index[count] = c
+            for field in range(found.shape[1]):
+                rows[count, field] = found[m, field]
+            count += 1
     return index[:count], rows[:count]
 
 
@@ -428,7 +430,8 @@ def _configuration(exact, rot, gy, side, near, reach, search, room):
             continue
         if not positive_hessian(rot, out[0], out[2], out[3], out[4], out[5], out[8], out[9]):   # (5), eq (38)
             continue
-        found[count] = out
+        for field in range(out.size):
+            found[count, field] = out[field]
         count += 1
     return _unique(found[:count]), flagged
 
@@ -479,7 +482,10 @@ def grow(index, rows):
     """The output arrays with twice the room."""
     n = index.size
     new_index, new_rows = np.empty(2 * n, dtype=np.int64), np.empty((2 * n, rows.shape[1]))
-    new_index[:n], new_rows[:n] = index, rows
+    for i in range(n):
+        new_index[i] = index[i]
+        for field in range(rows.shape[1]):
+            new_rows[i, field] = rows[i, field]
     return new_index, new_rows
 
 

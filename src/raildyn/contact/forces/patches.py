@@ -150,7 +150,9 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, lattice, tables):
     k = config.size
     rotations = np.empty((k, 3, 3))
     for i in range(k):
-        rotations[i] = R[config[i]]
+        for row in range(3):
+            for col in range(3):
+                rotations[i, row, col] = R[config[i], row, col]
     wheel_point, rail_xy, gap, r, dr, b, db = vertical_gaps(rotations, gy[config], x, y, tables)
     depth = -(gap + gz[config])                               # h at the hump, eq (39)
     # step 3: each hump's depth less the share of its saddles it leaves to its neighbours, times
@@ -164,7 +166,8 @@ def contacts(R, gy, gz, side, index, y_w, lo, hi, lattice, tables):
     normal, wheel_curvature, rail_curvature = point_geometry(
         y[kept], rail_xy[kept, 1], True, r[kept], dr[kept], b[kept], db[kept], tables)[4:]
     rail_point = np.empty((kept.size, 3))
-    rail_point[:, :2], rail_point[:, 2] = rail_xy[kept], b[kept]
+    for m in range(kept.size):
+        rail_point[m, 0], rail_point[m, 1], rail_point[m, 2] = rail_xy[kept[m], 0], rail_xy[kept[m], 1], b[kept[m]]
     return (config[kept], wheel_point[kept], rail_point, penetration[kept], np.arctan(side * db[kept]), r[kept], normal,
             wheel_curvature, rail_curvature)
 

@@ -194,8 +194,8 @@ def wheel_rail_forces(geometry, motion, law, creep_law, creep):
             omega[i, d], axles[i, d] = omega_total[body[i], d], axle[j, d]
         cross_into(n_world[i], t_long[i], t_lat[i])
         cross_into(omega[i], arm[i], point_velocity[i])
-        point_velocity[i] += velocity[body[i]]
-        point_velocity[i] -= rail_velocity[i]    # relative to the rail surface
+        for d in range(3):      # relative to the rail surface
+            point_velocity[i, d] = point_velocity[i, d] + velocity[body[i], d] - rail_velocity[i, d]
         rate = -(point_velocity[i, 0] * n_world[i, 0] + point_velocity[i, 1] * n_world[i, 1]
                  + point_velocity[i, 2] * n_world[i, 2])    # the spin moves points along the surface
         A = 0.5 * (wheel_curvature[i, 0] + rail_curvature[i, 0])
@@ -241,7 +241,8 @@ def wheel_rail_forces(geometry, motion, law, creep_law, creep):
         if balance:
             for j in range(w):
                 spin_speed[j] += delta[j]
-                omega_total[wheelsets[j]] += delta[j] * axle[j]
+                for d in range(3):
+                    omega_total[wheelsets[j], d] += delta[j] * axle[j, d]
     f, torque = np.empty(3), np.empty(3)
     for i in range(k):
         F = frame[body[i]]

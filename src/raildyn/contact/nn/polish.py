@@ -362,7 +362,8 @@ def _fill_minima(begin, end, first, configurations, networks, tables, count, min
             for j in range(k):
                 if twin[j]:
                     best_x[j], best_y[j] = network_points[p + j, 0], network_points[p + j, 1]
-                    best_values[j, :] = starts[p + j, :_VALUES]
+                    for field in range(_VALUES):
+                        best_values[j, field] = starts[p + j, field]
         for j in range(k):
             index[count] = c
             v = best_values[j]                                  # r, r', Q, x_r, y_r, p_z, b, b'
