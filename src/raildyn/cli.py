@@ -265,7 +265,7 @@ def _nn_sweep(args: argparse.Namespace) -> int:
 #: which a test checks; read here without importing the contact layer, before anything compiles)
 DEFAULT_CONTACT_METHOD = "DIFF"
 #: what the first run's notice says of the compilation's length
-FIRST_RUN_NOTICE = "about 40 s on two cores, 80 s on one"
+FIRST_RUN_NOTICE = "about 40 s on two cores, 70 s on one"
 
 
 def _run(args: argparse.Namespace) -> int:
