@@ -198,7 +198,9 @@ def gaps(first, index, x, y, configurations, unusable, tables):
         if p == 0 or index[p] != index[p - 1]:
             rz_rx_into(yaw[index[p]], roll[index[p]], R[p])     # eq (8)
         else:
-            R[p] = R[p - 1]
+            for row in range(3):
+                for col in range(3):
+                    R[p, row, col] = R[p - 1, row, col]
         shifts[p] = gy[index[p]]
     p_w, rail_xy, gap, r, dr, b, db = vertical_gaps(R, shifts, x, y, tables)
     for p in range(m):

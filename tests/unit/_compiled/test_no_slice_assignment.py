@@ -2,7 +2,7 @@
 
 numba compiles ``a[i] = b`` and ``a[i] += b`` with an array ``b`` through a shape check whose
 error message formats both shapes: numba's string machinery, linked into every kernel that has
-one. From an empty cache that cost a DIFF run's first compilation about 5 s of its wall time on
+one. From an empty cache that cost a DIFF run's first compilation about 10 s of its wall time on
 two cores (docs/performance.md); the kernels write such rows element by element or with
 ``np.dot(a, b, out)`` instead. The check compiles a run's kernels from an empty cache (a minute of
 CPU: slow) and reads every compiled function's typed IR; a small function with such an
@@ -55,7 +55,7 @@ _SCAN = textwrap.dedent("""
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("method", ["DIFF", "NN"])
+@pytest.mark.parametrize("method", ["DIFF", "NN", "TABLE", "DIST"])
 def test_the_run_kernels_assign_no_array_into_a_slice(tmp_path, method):
     scan = subprocess.run([sys.executable, "-c", _SCAN, method], env={**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)},
                           capture_output=True, text=True, timeout=1800)

@@ -306,7 +306,9 @@ def extrema(R, gy, gz, has_gz, side, search):
         index, rows = np.empty(total, dtype=np.int64), np.empty((total, len(FIELDS)))
         at = 0
         for part_index, part in zip(parts_index, parts_rows):
-            index[at:at + part.shape[0]] = part_index
-            rows[at:at + part.shape[0]] = part
-            at += part.shape[0]
+            for m in range(part.shape[0]):
+                index[at] = part_index[m]
+                for field in range(part.shape[1]):
+                    rows[at, field] = part[m, field]
+                at += 1
     return index, rows
