@@ -19,7 +19,8 @@ from __future__ import annotations
 
 from numba import types
 from numba.core import cgutils
-from numba.extending import intrinsic, overload
+from numba.core.imputils import impl_ret_new_ref
+from numba.extending import lower_builtin, type_callable
 
 
 def borrowed(value):
@@ -33,29 +34,30 @@ def _is_borrowable(ty):
     return isinstance(ty, types.Array) and ty.layout == "C" and ty.mutable and ty.aligned
 
 
-@intrinsic
-def _borrowed(typingctx, value):
-    """One intrinsic for an array or a tuple: the same struct with its meminfo (and parent) null,
-    so that numba's reference counting of it does nothing (numba.carray's views are made alike);
-    no function to compile per argument type."""
-    def codegen(context, builder, signature, args):
-        def one(ty, val):
-            if _is_borrowable(ty):
-                ary = context.make_array(ty)(context, builder, value=val)
-                ary.meminfo = context.get_constant_null(types.MemInfoPointer(ty.dtype))
-                ary.parent = context.get_constant_null(types.pyobject)
-                return ary._getvalue()
-            if isinstance(ty, types.BaseTuple):
-                out = cgutils.get_null_value(context.get_value_type(ty))
-                for i, item in enumerate(ty):
-                    out = builder.insert_value(out, one(item, builder.extract_value(val, i)), i)
-                return out
-            context.nrt.incref(builder, ty, val)            # returned as a new reference
-            return val
-        return one(signature.args[0], args[0])
-    return value(value), codegen
+@type_callable(borrowed)
+def _borrowed_type(context):
+    def typer(value):
+        return value
+    return typer
 
 
-@overload(borrowed, inline="always")
-def _borrowed_overload(value):
-    return lambda value: _borrowed(value)
+@lower_builtin(borrowed, types.Any)
+def _borrowed_lowering(context, builder, signature, args):
+    """The same struct with its arrays' meminfo (and parent) null, so that numba's reference
+    counting of them does nothing (numba.carray's views are made alike). Typed and lowered here
+    directly, with no function to compile per argument type (an inline overload compiled one for
+    each of a run's dozen argument types, 0.2 CPU s each)."""
+    def one(ty, val):
+        if _is_borrowable(ty):
+            ary = context.make_array(ty)(context, builder, value=val)
+            ary.meminfo = context.get_constant_null(types.MemInfoPointer(ty.dtype))
+            ary.parent = context.get_constant_null(types.pyobject)
+            return ary._getvalue()
+        if isinstance(ty, types.BaseTuple):
+            out = cgutils.get_null_value(context.get_value_type(ty))
+            for i, item in enumerate(ty):
+                out = builder.insert_value(out, one(item, builder.extract_value(val, i)), i)
+            return out
+        context.nrt.incref(builder, ty, val)            # returned as a new reference
+        return val
+    return impl_ret_new_ref(context, builder, signature.return_type, one(signature.args[0], args[0]))

@@ -227,7 +227,10 @@ def wheel_rail_forces(geometry, motion, law, creep_law, creep):
                 m = suspension_moment[wheelsets[j]]
                 fixed[j] += axle[j, 0] * m[0] + axle[j, 1] * m[1] + axle[j, 2] * m[2]
         coefficients = kalker_kernel(log_ratio, np.full(k, poisson), knots, spline, end_slopes)
-        loads = np.where(contact, N, 1.0)
+        loads = np.ones(k)          # a loop, not np.where: no broadcasting code to compile
+        for i in range(k):
+            if contact[i]:
+                loads[i] = N[i]
         mu = np.full(k, friction) if friction > 0.0 or not saturates else np.ones(k)
         kinematics = ContactKinematics(wheelset, point_velocity, omega, axles, arm, t_long, t_lat, n_world)
         contacts = PreparedContacts(a, b, loads, mu, np.full(k, shear_modulus),
