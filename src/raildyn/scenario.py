@@ -157,8 +157,8 @@ class Scenario:
             if not limits[name.removeprefix("solver.")].allows(value):
                 shown = f"{brief(value)} {unit}".rstrip() if isinstance(value, (int, float)) else brief(value)
                 lines.append(f"Scenario.{name}: {shown} must lie in {limits[name.removeprefix('solver.')].text}")
-        if not _ANY_POSITION.allows(self.start):
-            lines.append(f"Scenario.start: {brief(self.start)} must be {_ANY_POSITION.text}")
+        if not _track_position().allows(self.start):
+            lines.append(f"Scenario.start: {brief(self.start)} m must lie in {_track_position().text}")
         if lines:
             raise ScenarioError("\n".join(lines))
 
@@ -198,8 +198,13 @@ class Scenario:
                 f"{self.solver.method}; track model: {self.track.model_summary()}")
 
 
-#: a track position [m]: any finite number
-_ANY_POSITION = Limit(-math.inf, math.inf, "a finite track position [m]")
+def _track_position() -> Limit:
+    """Where a run may start [m]: within a longest track's length of s = 0 on either side (the
+    track runs on straight beyond its ends; farther out a position in metres loses the resolution
+    of the contact geometry's micrometres)."""
+    from raildyn.track.track import MAX_TRACK_LENGTH
+
+    return Limit(-MAX_TRACK_LENGTH, MAX_TRACK_LENGTH, f"[{-MAX_TRACK_LENGTH:g}, {MAX_TRACK_LENGTH:g}] m")
 #: the bounded fields :meth:`Scenario.check` checks, with their SI units
 _CHECKED = {"speed": "m/s", "duration": "s", "friction": "", "youngs_modulus": "Pa", "poisson": "",
             "normal_damping": "s/m", "initial_lateral_displacement": "m"}
@@ -365,7 +370,7 @@ def _read_run(top: Section, speed: float | None, vehicle) -> dict:
         if vehicle is not None:
             start = 0.0 - min(body.x for body in vehicle.wheelsets)  # 0.0 - : no -0.0
     else:
-        start = section.quantity("start", "length")
+        start = _within(section, "start", section.quantity("start", "length"), _track_position())
         if start is None and problems.lines and "is not a quantity" in problems.lines[-1]:
             problems.lines[-1] += " or auto"
     lateral = _within(section, "initial_lateral_displacement",

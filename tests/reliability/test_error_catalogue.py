@@ -205,6 +205,7 @@ def _scenario_errors(c: Collector):
     c.bad_scenario("speed: 10 m/s\nrun: {duration: 0.000001 s}\n")
     c.bad_scenario("speed: 10 m/s\nrun: {duration: 1e6 s}\n")
     c.bad_scenario("speed: 10 m/s\nrun: {duration: 1 s, start: somewhere}\n")
+    c.bad_scenario("speed: 10 m/s\nrun: {duration: 1 s, start: 2.3e16 m}\n")        # no track reaches it
     c.bad_scenario(TINY + "contact: {normal_damping: 1 m/s}\n")                 # not a known unit
     c.bad_scenario(TINY + "contact: {wheelset_spin: frozen}\n")                 # not one of
     c.bad_scenario(TINY + "contact: {wheel: XYZ}\n")
@@ -378,6 +379,7 @@ def _contact_errors(c: Collector):
     scenario = raildyn.load_scenario(c.scenario(TINY))
     c.error(raildyn.Simulation, dataclasses.replace(scenario, friction=5.0))
     c.error(raildyn.Simulation, dataclasses.replace(scenario, start=float("nan")))
+    c.error(raildyn.Simulation, dataclasses.replace(scenario, start=2e7))
     c.error(Track, [Curve(10.0, 0.7, "left")])
     c.error(Body, "heavy", "bogie", 1e9, (1.0, 1.0, 1.0))
     from raildyn.profiles import load_wheel

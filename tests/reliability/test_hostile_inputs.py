@@ -76,6 +76,19 @@ def test_a_value_just_inside_a_documented_limit_is_accepted(tmp_path, extra):
     load_scenario(write(tmp_path, scenario_text(extra, base=base)))
 
 
+@pytest.mark.parametrize("start, refused", [("1001 km", True), ("-1e16 m", True), ("1000 km", False), ("-1000 km", False)])
+def test_a_start_farther_than_a_longest_track_from_s_0_is_refused(tmp_path, start, refused):
+    """A start in [-1000 km, 1000 km] (a longest track's length, track.MAX_TRACK_LENGTH) is a track
+    position; farther out a position in metres no longer resolves the contact's micrometres (a
+    start of 2.3e16 m made the assessment's 2 m windows empty: their ends rounded together)."""
+    path = write(tmp_path, scenario_text(base=f"speed: 10 m/s\nrun: {{duration: 0.02 s, start: {start}}}\n"))
+    if refused:
+        with pytest.raises(ScenarioError, match=rf"case.yaml: run\.start: '{start}' must lie in \[-1e\+06, 1e\+06\] m$"):
+            load_scenario(path)
+    else:
+        assert load_scenario(path).start == float(start.split()[0]) * 1000.0
+
+
 def test_a_run_longer_than_the_longest_allowed_is_refused(tmp_path):
     text = scenario_text(base="speed: 10 m/s\nrun: {distance: 1000001 m}\n")
     with pytest.raises(ScenarioError, match=r"run\.distance: '1000001 m' gives a run of 100000 s, longer than the "
