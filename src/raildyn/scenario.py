@@ -53,8 +53,8 @@ Scenario YAML keys (units may be written with the value, e.g. ``"40 km/h"``; a b
       duration: 19 s          # simulated time, at least the integrator's first step (0.01 ms)
       distance: 211 m         # or the distance to travel, > 0 (duration = distance / speed, as above)
       start: auto             # track position s [m] of the vehicle frame's origin (x = 0 of the
-                              # vehicle file) at t = 0; auto (default): the rear wheelset at s = 0,
-                              # i.e. start = -min(wheelset x)
+                              # vehicle file) at t = 0, in [-1000 km, 1000 km]; auto (default): the
+                              # rear wheelset at s = 0, i.e. start = -min(wheelset x)
       initial_lateral_displacement: 0 mm
                               # sideways shift of every body at t = 0 (kinematic-oscillation runs),
                               # in [-50 mm, 50 mm]; default 0

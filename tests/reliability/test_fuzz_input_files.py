@@ -151,7 +151,7 @@ def test_run_on_a_mutated_scenario_exits_2_with_the_problems_or_runs(tree, tmp_p
 # the documented intervals (SI; docs/errors.md, the scenario module's docstring; poisson open at 0.5)
 _DOCUMENTED = {"speed": (0.0, 200.0), "duration": (1e-5, 1e5), "friction": (0.0, 1.0),
                "youngs_modulus": (1e9, 1e13), "poisson": (0.0, 0.5), "normal_damping": (0.0, 1000.0),
-               "initial_lateral_displacement": (-0.05, 0.05), "start": (-math.inf, math.inf)}
+               "initial_lateral_displacement": (-0.05, 0.05), "start": (-1e6, 1e6)}
 _REPLACED = tuple(_DOCUMENTED)
 
 
