@@ -157,8 +157,9 @@ class Scenario:
             if not limits[name.removeprefix("solver.")].allows(value):
                 shown = f"{brief(value)} {unit}".rstrip() if isinstance(value, (int, float)) else brief(value)
                 lines.append(f"Scenario.{name}: {shown} must lie in {limits[name.removeprefix('solver.')].text}")
-        if not _track_position().allows(self.start):
-            lines.append(f"Scenario.start: {brief(self.start)} m must lie in {_track_position().text}")
+        position = _track_position()
+        if not position.allows(self.start):
+            lines.append(f"Scenario.start: {brief(self.start)} m must lie in {position.text}")
         if lines:
             raise ScenarioError("\n".join(lines))
 
@@ -205,6 +206,8 @@ def _track_position() -> Limit:
     from raildyn.track.track import MAX_TRACK_LENGTH
 
     return Limit(-MAX_TRACK_LENGTH, MAX_TRACK_LENGTH, f"[{-MAX_TRACK_LENGTH:g}, {MAX_TRACK_LENGTH:g}] m")
+
+
 #: the bounded fields :meth:`Scenario.check` checks, with their SI units
 _CHECKED = {"speed": "m/s", "duration": "s", "friction": "", "youngs_modulus": "Pa", "poisson": "",
             "normal_damping": "s/m", "initial_lateral_displacement": "m"}
