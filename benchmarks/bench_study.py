@@ -9,12 +9,14 @@ files, the submission, the runs, the summary):
 
 1. on a local cluster already running (started here as ``raildyn sweep`` starts one, then reached
    through its scheduler's address, as ``--scheduler`` does), the first study of this process and
-   of these workers: with the one-off costs (this process's first scenario loads; each worker's
-   import of raildyn and loading of the kernels, inside its first run's wall time);
+   of these workers: with the one-off costs (the checks of the runs' files on the workers, each
+   worker's first scenario; each worker's loading of the kernels, inside its first run's wall time);
 2. the same study again on the same cluster: the steady state of a study on a running cluster;
 3. the study with the local cluster started and stopped by it, in this process (whose earlier
-   clusters left their workers' fork server running, cluster.py);
-4. the whole of ``raildyn sweep``'s work: the same in a new process (``--local-only``), which
+   cluster left the workers' fork server running, cluster.py), which checks the runs' files
+   itself for the first time (importing raildyn's scenario module, its first scenario);
+4. the same again: a later study of a process with its own local cluster;
+5. the whole of ``raildyn sweep``'s work: the same in a new process (``--local-only``), which
    imports Dask and raildyn's scenario, starts the fork server and the cluster, and checks the
    runs' files for the first time in Study.run.
 
@@ -93,7 +95,8 @@ def main() -> None:
                 start = time.perf_counter()
                 summary = raildyn.Study(study, out=Path(folder) / out, scheduler=address, say=lambda line: None).run()
                 _report(label, time.perf_counter() - start, summary, args.workers)
-        _local(Path(folder), args, "with the local cluster's start and stop")
+        _local(Path(folder) / "local", args, "with the local cluster's start and stop, this process's first check of files")
+        _local(Path(folder) / "again", args, "with the local cluster's start and stop, again")
     subprocess.run([sys.executable, __file__, "--local-only", "--workers", str(args.workers), "--duration",
                     args.duration], check=True)
     print(f"load average after: {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
@@ -102,6 +105,7 @@ def main() -> None:
 def _local(folder: Path, args, label: str) -> None:
     import raildyn
 
+    folder.mkdir(exist_ok=True)
     study = _study(folder, args.duration)
     start = time.perf_counter()
     summary = raildyn.Study(study, out=folder / "local", workers=args.workers, say=lambda line: None).run()

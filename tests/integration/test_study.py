@@ -19,8 +19,9 @@ import pytest
 
 from raildyn import Study, load_study
 from raildyn.cli import main
+from raildyn.errors import ScenarioError
 from raildyn.plotting import RUN_FIGURES
-from raildyn.study.cluster import START_METHOD
+from raildyn.study.cluster import START_METHOD, dask_client
 from raildyn.study.definition import read_study
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -103,7 +104,7 @@ def _alone(runs: list[tuple[str, str]]) -> None:
 
 def test_runs_on_two_workers_equal_the_same_runs_made_alone(tmp_path, capsys):
     import dask
-    from distributed import Client, LocalCluster
+    from distributed import Client, LocalCluster, get_task_stream
 
     study = _study(tmp_path)
     # a running cluster of two worker processes, reached through its scheduler's address
@@ -112,6 +113,18 @@ def test_runs_on_two_workers_equal_the_same_runs_made_alone(tmp_path, capsys):
             LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                          silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
         pids = set(client.run(os.getpid).values())
+        # a run's value refused: found by the checks of the 8 runs' files, made on the workers, before anything runs
+        bad = tmp_path / "bad_study.yaml"
+        bad.write_text(study.read_text(encoding="utf-8").replace("contact.friction: [0.3, 0.4]",
+                                                                 "contact.friction: [0.3, 1.5]"), encoding="utf-8")
+        with get_task_stream(client) as tasks, pytest.raises(ScenarioError) as error:
+            Study(bad, out=tmp_path / "bad_out", scheduler=cluster.scheduler_address).run()
+        assert str(error.value).splitlines() == [
+            f"{tmp_path / 'base' / 'scenario.yaml'}: contact.friction: 1.5 must lie in [0, 1] [run run_0003 "
+            "(speed = 15 km/h, contact.friction = 1.5, track.irregularities.seed = 1) and 3 more runs]"]
+        assert sorted(task["key"].split("-")[2] for task in tasks.data) == [f"run_000{k}" for k in range(1, 9)]
+        assert all(task["key"].startswith("raildyn-check-") for task in tasks.data)
+        assert not (tmp_path / "bad_out").exists()
         summary = Study(study, out=tmp_path / "out", scheduler=cluster.scheduler_address).run()
     assert f"connected to the Dask scheduler at {cluster.scheduler_address}: 2 workers" in capsys.readouterr().out
     assert summary.success and summary.counts == {"completed": 8}
@@ -154,6 +167,15 @@ def test_runs_on_two_workers_equal_the_same_runs_made_alone(tmp_path, capsys):
         "study_max_abs_car_body.lateral_displacement_m.png", "study_max_abs_wheelset_1.left.Y_Q_-.png"]
     assert main(["plot", str(tmp_path / "out" / "runs" / "run_0001")]) == 0
     assert all((tmp_path / "out" / "runs" / "run_0001" / name).stat().st_size > 0 for name in RUN_FIGURES)
+
+
+@pytest.mark.skipif(START_METHOD != "forkserver", reason="this platform spawns the workers: each imports for itself")
+def test_a_local_clusters_worker_starts_with_what_a_run_imports_and_numbas_target_set_up():
+    modules = ("raildyn.scenario", "raildyn.simulation", "raildyn.study.run", "numba.np.npyimpl")
+    with dask_client(1, say=lambda line: None) as client:
+        # before its first task: forked from the fork server, which imported them (study/preload.py)
+        loaded = client.run(lambda: [name for name in modules if name in sys.modules])
+    assert list(loaded.values()) == [list(modules)]
 
 
 def test_a_worker_killed_in_a_run_has_its_run_made_again_and_the_study_completes(tmp_path):

@@ -7,3 +7,12 @@ Every raildyn module that uses numba imports from this package before its first 
 from raildyn._compiled.kernel_cache import install as _install
 
 _install()
+
+
+def set_up_target() -> None:
+    """Set numba's CPU target up now rather than at this process's first kernel: filling its
+    registries of implementations takes 0.4-0.5 s (study/preload.py does it once for the workers
+    a local cluster forks)."""
+    from numba.core.registry import cpu_target
+
+    cpu_target.target_context.refresh()

@@ -8,13 +8,14 @@
   free port, printed when the cluster starts (the page needs bokeh installed).
 - Where the platform has it (POSIX), the worker processes are forked from a server process
   (multiprocessing's ``forkserver``, Dask's ``distributed.worker.multiprocessing-method``) that
-  imported Dask and numpy once, instead of each being a new interpreter importing them; and a
-  forked worker ends without an interpreter's finalisation (freeing numba's kernels and LLVM took
-  0.4 s a worker). The server starts with this process's first local cluster, with the
-  environment above, and serves its later ones: it keeps the environment it started with, so a
-  variable this process changes afterwards does not reach their workers (Dask's note on
-  ``multiprocessing-method``). docs/performance.md has the measurements. Elsewhere (Windows) the
-  workers are spawned.
+  imported Dask, raildyn's run modules and numba's CPU target once (:data:`FORK_SERVER_PRELOAD`,
+  preload.py), instead of each being a new interpreter importing them at its start and its first
+  run; and a forked worker ends without an interpreter's finalisation (freeing numba's kernels
+  and LLVM took 0.4 s a worker). The server starts as this process's first local cluster starts,
+  with the environment above, its imports going on while the cluster's scheduler starts, and
+  serves the later clusters: it keeps the environment it started with, so a variable this process
+  changes afterwards does not reach their workers (Dask's note on ``multiprocessing-method``).
+  docs/performance.md has the measurements. Elsewhere (Windows) the workers are spawned.
 - With ``scheduler`` (``tcp://host:8786``, or ``host:8786``) the study connects to a running
   cluster -- ``dask scheduler`` and ``dask worker ADDRESS --nthreads 1`` started by hand, or one
   of dask-jobqueue's batch-system clusters (an optional extra, not a dependency of raildyn). An
@@ -63,6 +64,8 @@ WORKER_ENVIRONMENT = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_TH
 #: how the local cluster's worker processes start (module docstring): forked from a server process
 #: where the platform has one (POSIX), else spawned
 START_METHOD = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+#: what the fork server imports before it forks a worker (preload.py)
+FORK_SERVER_PRELOAD = ["distributed", "raildyn.study.preload"]
 _HOST_PORT = re.compile(r"^(?:tcp://)?\[?([^\[\]/]+?)\]?:(\d+)$")
 
 
@@ -153,6 +156,9 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
                 say: Callable[[str], None] = print) -> Iterator:
     """A :class:`distributed.Client` of the local cluster or of the running one at ``scheduler``
     (module docstring), closed (and a local cluster stopped) on leaving."""
+    if scheduler is None and START_METHOD == "forkserver":
+        with _environment(WORKER_ENVIRONMENT):
+            _start_fork_server()
     import dask
     from distributed import Client, LocalCluster
 
@@ -189,6 +195,22 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _start_fork_server() -> None:
+    """Start the workers' fork server with :data:`FORK_SERVER_PRELOAD` now, unless it runs: its
+    imports (2 s) then go on while Dask starts the scheduler, before the first worker is asked for.
+    Dask sets its own preload at its first worker's start, having first imported in this process
+    every package it would name (pandas among them: 0.24 s, competing with the scheduler and the
+    study's checks); with the server running, that list would no longer reach it, so Dask's flag
+    saying it is set is set here."""
+    from multiprocessing import forkserver
+
+    multiprocessing.get_context("forkserver").set_forkserver_preload(FORK_SERVER_PRELOAD)
+    forkserver.ensure_running()
+    import distributed.utils
+
+    distributed.utils._forkserver_preload_set = True
 
 
 class ClientStart:

@@ -2,10 +2,15 @@
 
 ``Study("studies/s_curve_speed_friction.yaml", workers=2).run()`` reads the study file
 (definition.py), checks the study folder (folder.py), checks every run's files load (every
-problem of every run reported at once, before any run starts) while it starts or connects to the
-cluster (cluster.py; a study whose files are refused stops that cluster before it says why), makes
-the runs there (run.py) and writes ``summary.csv`` as they finish. It returns
-a :class:`StudySummary`; :func:`raildyn.load_study` reads the folder back.
+problem of every run reported at once, before any run starts), makes the runs on the cluster
+(cluster.py, run.py) and writes ``summary.csv`` as they finish. It returns a
+:class:`StudySummary`; :func:`raildyn.load_study` reads the folder back.
+
+Where the runs' files are checked: with a local cluster, in this process while the cluster starts
+(the check's imports and first scenario, 1.4 s, then take no time of their own); with a running
+cluster (``scheduler``), on its workers once connected, one task a run (they would wait
+otherwise, and a large cluster checks a thousand runs at once). A study whose files are refused
+stops a local cluster before it says why.
 
 Stopping: a signal (Ctrl-C, SIGTERM, SIGHUP) stops the study at once -- runs not started are
 cancelled, the cluster is closed, the summary is written for the runs that finished (their folders
@@ -90,12 +95,16 @@ class Study:
         workers = None if self.scheduler else min(self.workers or os.cpu_count() or 1, len(todo))
         started = False
         try:
-            with ClientStart(workers, self.scheduler, self.say) as start:   # the cluster starts meanwhile
-                self._check(todo)
+            with ClientStart(workers, self.scheduler, self.say) as start:
+                if self.scheduler is None:
+                    self._check(todo)            # here, while the local cluster starts
+                    client = start.client()
+                else:
+                    client = start.client()
+                    self._check(todo, client)    # on the running cluster's workers
                 self.say(definition.summary())
                 if rows:
                     self.say(f"{folder.path}: {len(rows)} runs kept, {len(todo)} to make")
-                client = start.client()
                 folder.prepare(definition, self.overwrite)
                 started = True
                 folder.write_summary(definition, rows)
@@ -109,13 +118,21 @@ class Study:
             raise
         return self._outcome(rows)
 
-    def _check(self, specs) -> None:
+    def _check(self, specs, client=None) -> None:
         """Every run's files load (run.check), before anything starts: one ScenarioError with
-        every problem, each line once with the runs it concerns."""
+        every problem, each line once with the runs it concerns. Checked in this process, or with
+        ``client`` on its cluster's workers, one task a run."""
         definition = self.definition
+        arguments = (definition.base.paths, definition.source)
+        if client is None:
+            problems = [check(spec, *arguments) for spec in specs]
+        else:
+            token = uuid.uuid4().hex[:8]
+            problems = client.gather([client.submit(check, spec, *arguments, key=f"raildyn-check-{spec.run_id}-{token}",
+                                                    pure=False) for spec in specs])
         found: dict[str, list[str]] = {}
-        for spec in specs:
-            for line in check(spec, definition.base.paths, definition.source):
+        for spec, lines in zip(specs, problems):
+            for line in lines:
                 found.setdefault(line, []).append(spec.run_id)
         if found:
             lines = []
