@@ -569,6 +569,7 @@ def _ramp_down(args: argparse.Namespace) -> int:
     import json
 
     from raildyn.analyses.stability import ramp_down
+    from raildyn.plotting import save_figure
     from raildyn.units import parse_quantity
 
     values = {}
@@ -597,6 +598,10 @@ def _ramp_down(args: argparse.Namespace) -> int:
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         (out / "ramp_down.json").write_text(json.dumps(data, indent=2))
+        figure, _ = result.plot()
+        save_figure(figure, out / "ramp_down.png", overwrite=True)
+        if not args.json:
+            print(f"ramp_down.json and ramp_down.png written to {out}")
     return 0 if result.success else 1
 
 
@@ -744,7 +749,7 @@ def build_parser() -> argparse.ArgumentParser:
     stab.add_argument("--contact", help="contact method, overrides contact.method")
     stab.add_argument("--creep", help="creep model, overrides contact.creep_model")
     stab.add_argument("--json", action="store_true", help="print JSON (SI units in the keys)")
-    stab.add_argument("--out", help="folder for stability.json and stability.png")
+    stab.add_argument("--out", help="folder for stability.json and stability.png (with --ramp-down ramp_down.json and ramp_down.png)")
     stab.add_argument("--overwrite", action="store_true", help="write into a non-empty --out folder")
     stab.add_argument("--ramp-down", action="store_true",
                       help="nonlinear critical speed: a kicked run decelerating from --from to --to")

@@ -387,6 +387,26 @@ def plot_stability(result):
     return figure, axes
 
 
+def plot_ramp_down(result):
+    """The ramp-down's bifurcation diagram (analyses/stability.py): each wheelset's largest lateral
+    displacement [mm] in each stretch against the stretch's speed [m/s], the hunting threshold
+    dashed, the nonlinear critical speed marked."""
+    figure, axes = _new_figure(1, (8.0, 4.5))
+    axis = axes[0]
+    for k, name in enumerate(result.wheelsets):
+        axis.plot(result.speeds, result.amplitudes[:, k] / MM, ".-", label=name)
+    axis.axhline(result.threshold / MM, color="k", ls="--", lw=0.8, label=f"hunting threshold {result.threshold / MM:g} mm")
+    if result.critical_speed is not None:
+        axis.axvline(result.critical_speed, color="r", ls="--",
+                     label=f"nonlinear critical {result.critical_speed:.1f} m/s")
+    axis.set_xlabel("speed [m/s]")
+    axis.set_ylabel("largest lateral displacement in a stretch [mm]")
+    axis.set_title(f"{result.vehicle}: ramp-down" + ("" if result.success else f" (stopped: {result.message})"))
+    axis.legend(fontsize="small")
+    axis.grid(True, alpha=0.3)
+    return figure, axes
+
+
 # ------------------------------------------------------------------------------ assessments
 #
 # The assessment's figures have fixed margins instead of the constrained layout: they are drawn on

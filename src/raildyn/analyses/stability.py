@@ -379,6 +379,12 @@ class RampDown:
                 "speed [m/s]": self.speeds.tolist(),
                 "lateral_amplitude [m]": {name: self.amplitudes[:, k].tolist() for k, name in enumerate(self.wheelsets)}}
 
+    def plot(self):
+        """The bifurcation diagram; (figure, axes)."""
+        from raildyn.plotting import plot_ramp_down
+
+        return plot_ramp_down(self)
+
 
 #: [s] length of a stretch of the ramp run at constant speed
 _STRETCH = 1.0

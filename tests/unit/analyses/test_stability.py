@@ -11,7 +11,7 @@ centred UIC60 rail at two tread points, whose load sharing makes the tangent con
 differ from the describing function at a finite amplitude: docs/theory.md.)"""
 
 import dataclasses
-
+import json
 import math
 
 import numpy as np
@@ -206,9 +206,8 @@ def test_wheelset_on_springs_eigenvalue_is_the_textbook_ones(springs, speed):
     assert abs(got - expected) < 0.03 * abs(expected), (speed, got, expected)
 
 
-def test_wheelset_on_springs_critical_speed_is_the_textbook_one(springs):
-    scenario, _ = springs
-    load = equilibrium_load(scenario)
+def textbook_critical_speed(scenario, load) -> float:
+    """[m/s] where the textbook kinematic mode's real part crosses zero (bisection)."""
     speeds = np.arange(5.0, 200.0, 5.0)
     real = np.array([textbook_kinematic(scenario, v, load).real for v in speeds])
     crossing = np.flatnonzero((real[:-1] < 0) & (real[1:] >= 0))
@@ -217,13 +216,69 @@ def test_wheelset_on_springs_critical_speed_is_the_textbook_one(springs):
     for _ in range(40):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if textbook_kinematic(scenario, mid, load).real < 0 else (lo, mid)
-    expected = 0.5 * (lo + hi)
+    return 0.5 * (lo + hi)
+
+
+def test_wheelset_on_springs_critical_speed_is_the_textbook_one(springs):
+    scenario, _ = springs
+    expected = textbook_critical_speed(scenario, equilibrium_load(scenario))
     result = raildyn.stability(scenario, np.arange(max(5.0, expected - 20), expected + 20, 4.0))
     assert result.critical_speed is not None
     # the issue asks for 3 %; they agree to 0.5 %, and 1 % is held so that the comparison can
     # fail on a single missing term: without the gyroscopic coupling raildyn's critical speed
     # would be 54.3 m/s, 2.7 % below the independent model's 55.8 m/s
     assert abs(result.critical_speed / expected - 1) < 0.01, (result.critical_speed, expected)
+
+
+def test_a_ramp_down_of_the_linear_wheelset_grows_and_decays_as_its_eigenvalue_says(springs):
+    # Conical wheels and Kalker's linear creep law kicked by 0.05 mm: a linear oscillation (its
+    # largest amplitude 1.7 mm), whose envelope grows as exp(sigma t) with sigma the kinematic
+    # mode's real part at the speed of the moment. So ln(amplitude) is largest where sigma = 0,
+    # at the linear critical speed; and from one stretch to the next (1 s) it changes by sigma:
+    # sigma of the later stretch while the motion grows (a stretch's largest |y| is at its end),
+    # of the earlier one while it decays (at its start), give or take the shift of the peak
+    # within a stretch (at most half a period, 0.09 s at 5.5 Hz: 0.1 |sigma|).
+    from raildyn.analyses.stability import ramp_down
+
+    scenario, analysis = springs
+    critical = textbook_critical_speed(scenario, equilibrium_load(scenario))
+    ramp = ramp_down(scenario, critical + 6.0, critical - 6.0, 1.0, kick=0.05e-3)
+    assert ramp.success and ramp.wheelsets == ["wheelset_1"]
+    np.testing.assert_allclose(ramp.speeds, critical + 6.0 - (np.arange(12) + 0.5), rtol=0, atol=1e-12)
+    amplitude = ramp.amplitudes[:, 0]
+    assert 1e-3 < amplitude.max() < 3e-3
+    fit = np.polyfit(ramp.speeds, np.log(amplitude), 3)
+    vertex = [v.real for v in np.roots(np.polyder(fit)) if abs(v.imag) < 1e-9 and abs(v.real - critical) < 6]
+    assert len(vertex) == 1 and abs(vertex[0] / critical - 1) < 0.01, (vertex, critical)
+    sigma = np.array([next(m for m in analysis.modes(v).modes if m.name == "wheelset_1 kinematic").eigenvalue.real
+                      for v in ramp.speeds])
+    growth = np.diff(np.log(amplitude))
+    checked = 0
+    for k in range(len(growth)):
+        if sigma[k] > 0 and sigma[k + 1] > 0:
+            expected = sigma[k + 1]
+        elif sigma[k] < 0 and sigma[k + 1] < 0:
+            expected = sigma[k]
+        else:
+            continue      # the stretch where the motion turns from growing to decaying
+        checked += 1
+        assert abs(growth[k] - expected) < 0.02 + 0.1 * abs(expected), (ramp.speeds[k], growth[k], expected)
+    assert checked == 10
+    # the bifurcation diagram as raildyn stability --ramp-down --out draws it
+    figure, (axis,) = ramp.plot()
+    line = axis.get_lines()[0]
+    np.testing.assert_array_equal(line.get_xdata(), ramp.speeds)
+    np.testing.assert_allclose(line.get_ydata(), amplitude * 1e3, rtol=1e-12)
+
+
+def test_stability_ramp_down_out_writes_the_diagram_and_its_numbers(tmp_path, capsys):
+    out = tmp_path / "ramp"
+    assert main(["stability", SPRINGS, "--ramp-down", "--from=40 m/s", "--to=36 m/s", "--deceleration=2 m/s^2",
+                 "--kick=1 mm", f"--out={out}"]) == 0
+    assert f"ramp_down.json and ramp_down.png written to {out}" in capsys.readouterr().out
+    data = json.loads((out / "ramp_down.json").read_text())
+    assert data["speed [m/s]"] == [39.0, 37.0]
+    assert (out / "ramp_down.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_the_roll_rate_yaws_the_wheelset_by_its_gyroscopic_moment(springs):
