@@ -1,6 +1,10 @@
 """The Manchester Wagon's linear critical speed with conical wheels of conicity 0.05, 0.15 and 0.3
-on UIC60 at 1/40 (docs/theory.md's table), and its figure of the least damped mode's damping
-ratio against speed. Run `python tools/stability_table.py [--out FIGURE]` from the repository.
+on UIC60 at 1/40 (docs/theory.md's table), and its figure (docs/figures/manchester_stability.png)
+of the least damped lateral mode's damping ratio against speed: the wheelsets' and bogies'
+lateral, yaw and kinematic modes and the car body's sway, the ones that hunt (the least damped
+mode of all is the bogies' longitudinal mode on their traction links, 1.1 Hz and 0.01-0.5 % of
+critical at every speed, which would hide them). Run `python tools/stability_table.py [--out FIGURE]`
+from the repository.
 
 Conical wheels (radius falling linearly outwards, no flange) have the same equivalent conicity at
 every amplitude, so the linearisation's conicity is the one named.
@@ -26,6 +30,15 @@ def conical(scenario, conicity):
                                                             laying_angle=pair.laying_angle, gauge=pair.gauge))
 
 
+#: the words of the names of the modes that hunt ("<body> <degree of freedom>")
+LATERAL = ("lateral", "yaw", "kinematic", "sway")
+
+
+def least_damped_lateral(speed_modes):
+    """The least damped of a speed's lateral modes (LATERAL)."""
+    return min((m for m in speed_modes.modes if any(word in m.name for word in LATERAL)), key=lambda m: m.damping_ratio)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="manchester_stability.png", help="figure file")
@@ -43,12 +56,14 @@ def main() -> None:
         critical = result.critical_speed
         print(f"{conicity:9.2f} {critical if critical is not None else float('nan'):21.2f} "
               f"{3.6 * critical if critical is not None else float('nan'):8.1f}  {result.critical_mode}", flush=True)
-        axes[0].plot([s.speed for s in result.sweep], [s.least_damped.damping_ratio for s in result.sweep],
+        axes[0].plot([s.speed for s in result.sweep], [least_damped_lateral(s).damping_ratio for s in result.sweep],
                      label=f"conicity {conicity:g}")
+        if critical is not None:
+            axes[0].axvline(critical, color=axes[0].get_lines()[-1].get_color(), ls="--", lw=0.8)
     axes[0].axhline(0.0, color="k", lw=0.8)
     axes[0].set_ylim(-0.1, 0.3)
     axes[0].set_xlabel("speed [m/s]")
-    axes[0].set_ylabel("least damping ratio [-]")
+    axes[0].set_ylabel("least damped lateral mode: damping ratio [-]")
     axes[0].set_title("Manchester Wagon, conical wheels on UIC60 1/40: linear stability")
     axes[0].legend()
     axes[0].grid(True, alpha=0.3)
