@@ -1,6 +1,7 @@
 """numba runtime helpers shared by raildyn's compiled kernels: the kernel cache's stamp
 (:mod:`.kernel_cache`, installed here, before any raildyn kernel is decorated), borrowed views,
-cache-line prefetch, rotations and vector products, and the one pool of threads per process.
+cache-line prefetch, rotations and vector products, the one pool of threads per process, and
+numba's CPU target set up before a process's first kernel (:func:`set_up_target`).
 
 Every raildyn module that uses numba imports from this package before its first ``@njit``."""
 
