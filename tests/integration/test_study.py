@@ -19,7 +19,7 @@ import pytest
 
 from raildyn import Study, load_study
 from raildyn.cli import main
-from raildyn.errors import ScenarioError
+from raildyn.errors import OptionError, ScenarioError
 from raildyn.plotting import RUN_FIGURES
 from raildyn.study.cluster import START_METHOD, dask_client
 from raildyn.study.definition import read_study
@@ -167,6 +167,23 @@ def test_runs_on_two_workers_equal_the_same_runs_made_alone(tmp_path, capsys):
         "study_max_abs_car_body.lateral_displacement_m.png", "study_max_abs_wheelset_1.left.Y_Q_-.png"]
     assert main(["plot", str(tmp_path / "out" / "runs" / "run_0001")]) == 0
     assert all((tmp_path / "out" / "runs" / "run_0001" / name).stat().st_size > 0 for name in RUN_FIGURES)
+
+
+def test_a_running_cluster_whose_worker_lacks_raildyn_is_refused_before_anything_starts(tmp_path):
+    from distributed import Client, LocalCluster
+
+    study = _study(tmp_path)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        # one worker's raildyn cannot be imported, as on a machine without it
+        client.run(lambda: sys.modules.__setitem__("raildyn", None), workers=[list(client.nthreads())[0]])
+        clients = client.run_on_scheduler(lambda dask_scheduler: sorted(dask_scheduler.clients))
+        with pytest.raises(OptionError, match=rf"^--scheduler: 1 of 2 workers at {cluster.scheduler_address} do not "
+                                              rf"have raildyn \S+ installed \(they have: none\); install it where"):
+            Study(study, out=tmp_path / "out", scheduler=cluster.scheduler_address).run()
+        assert not (tmp_path / "out").exists()
+        _until(lambda: client.run_on_scheduler(lambda dask_scheduler: sorted(dask_scheduler.clients)) == clients,
+               "the study's client to close", 10)
 
 
 @pytest.mark.skipif(START_METHOD != "forkserver", reason="this platform spawns the workers: each imports for itself")

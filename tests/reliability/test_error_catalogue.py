@@ -392,9 +392,12 @@ def _contact_errors(c: Collector):
     c.error(read_profile, path, "wheel")
 
 
-def _study_errors(c: Collector, tmp: Path):
+def _study_errors(c: Collector, tmp: Path, monkeypatch):
     """Studies: bad study files, folders, runs' values and options -- none leaves a cluster running."""
+    import logging
     import socket
+
+    from distributed import LocalCluster
 
     from raildyn.study.definition import read_study
     from raildyn.study.folder import StudyFolder
@@ -444,6 +447,10 @@ def _study_errors(c: Collector, tmp: Path):
         silent.listen()
         c.cli("sweep", made, "--out", tmp / "nothing", "--scheduler", f"127.0.0.1:{silent.getsockname()[1]}")
     c.cli("sweep", made, "--workers", "2", "--scheduler", "tcp://h:1")
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0",
+                      silence_logs=logging.ERROR) as cluster, monkeypatch.context() as patch:
+        patch.setattr(raildyn, "__version__", "99.0")    # this process has a raildyn release its workers do not
+        c.cli("sweep", made, "--out", tmp / "nothing", "--scheduler", cluster.scheduler_address)
     c.cli("sweep", made, "--resume", "--overwrite")
     c.error(raildyn.load_study, tmp / "used")
     c.error(raildyn.load_study, held)
@@ -465,7 +472,7 @@ def messages(tmp_path_factory):
         _cli_errors(collector, tmp)
         _stopped_runs(collector, tmp, monkeypatch)
         _contact_errors(collector)
-        _study_errors(collector, tmp)
+        _study_errors(collector, tmp, monkeypatch)
     return collector.messages
 
 

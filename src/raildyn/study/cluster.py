@@ -19,7 +19,8 @@
 - With ``scheduler`` (``tcp://host:8786``, or ``host:8786``) the study connects to a running
   cluster -- ``dask scheduler`` and ``dask worker ADDRESS --nthreads 1`` started by hand, or one
   of dask-jobqueue's batch-system clusters (an optional extra, not a dependency of raildyn). An
-  address that does not answer within :data:`CONNECT_TIMEOUT` is an :class:`OptionError`. Only
+  address that does not answer within :data:`CONNECT_TIMEOUT` is an :class:`OptionError`, and so
+  is a cluster with a worker that lacks this version of raildyn. Only
   the run's files and its row travel through the scheduler: the workers must have raildyn
   installed and write their run folders into the study folder, so it must be on a file system
   they share (as the home or scratch folders of a batch cluster are); start their processes with
@@ -170,6 +171,7 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         except Exception as exc:  # an address Dask cannot use, or a server that is not a scheduler
             raise OptionError(f"--scheduler: cannot connect to a Dask scheduler at {scheduler} "
                               f"({' '.join(str(exc).split())})") from None
+        _check_workers(client, scheduler)
         threads = set(client.nthreads().values())
         say(f"connected to the Dask scheduler at {scheduler}: {len(client.nthreads())} workers"
             + (f"; dashboard {client.dashboard_link}" if client.dashboard_link else ""))
@@ -195,6 +197,23 @@ def dask_client(workers: int | None = None, scheduler: str | None = None,
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _check_workers(client, scheduler: str) -> None:
+    """Raise OptionError (the client closed) unless every worker of the running cluster has this
+    process's version of raildyn installed: a worker without it cannot even read a run's task, and
+    Dask then waits for it for ever."""
+    import raildyn
+
+    here = raildyn.__version__
+    # a function sent by value (no module of raildyn to import on the worker first)
+    found = client.run(lambda: __import__("raildyn").__version__, on_error="return")
+    wrong = {address: value for address, value in found.items() if value != here}
+    if wrong:
+        client.close()
+        have = sorted({value if isinstance(value, str) else "none" for value in wrong.values()})
+        raise OptionError(f"--scheduler: {len(wrong)} of {len(found)} workers at {scheduler} do not have raildyn "
+                          f"{here} installed (they have: {', '.join(have)}); install it where the workers run")
 
 
 def _start_fork_server() -> None:
