@@ -191,7 +191,7 @@ class Study:
             return future.result()
         except KilledWorker as exc:
             message = f"lost: the workers making it died (Dask's allowed-failures reached): {exc}"
-        except Exception as exc:   # the run's function could not start (e.g. raildyn missing on the worker)
+        except Exception as exc:   # the task failed outside the run (Dask reports it: e.g. its result could not be sent)
             message = f"{type(exc).__name__}: {exc}"
         return {"run": run_id, "status": FAILED, "message": " ".join(message.split()), "figures": {}}
 
