@@ -15,19 +15,8 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-import numpy as np
-
 import raildyn
-from raildyn.contact import WheelRailPair
-from raildyn.profiles import SplineProfile
-
-
-def conical(scenario, conicity):
-    s = np.linspace(-40e-3, 60e-3, 101)
-    pair = scenario.pair
-    wheel = SplineProfile(f"cone {conicity:g}", s, -conicity * s)
-    return dataclasses.replace(scenario, pair=WheelRailPair(wheel=wheel, rail=pair.rail_profile,
-                                                            laying_angle=pair.laying_angle, gauge=pair.gauge))
+from raildyn.profiles import conical_wheel
 
 
 #: the words of the names of the modes that hunt ("<body> <degree of freedom>")
@@ -52,7 +41,7 @@ def main() -> None:
     figure, axes = _new_figure(1, (8.0, 4.5))
     print(f"{'conicity':>9} {'critical speed [m/s]':>21} {'[km/h]':>8}  mode")
     for conicity in (0.05, 0.15, 0.3):
-        result = raildyn.stability(conical(wagon, conicity), speeds)
+        result = raildyn.stability(dataclasses.replace(wagon, pair=wagon.pair.with_wheel(conical_wheel(conicity))), speeds)
         critical = result.critical_speed
         print(f"{conicity:9.2f} {critical if critical is not None else float('nan'):21.2f} "
               f"{3.6 * critical if critical is not None else float('nan'):8.1f}  {result.critical_mode}", flush=True)

@@ -107,6 +107,12 @@ class WheelRailPair:
         self._window_tables: dict = {}
         self._kernel_tables: ProfileTables | None = None
 
+    def with_wheel(self, wheel: str | Profile) -> "WheelRailPair":
+        """The same pair with another wheel profile (a name, a file or a profile): the rail, its
+        laying angle and the wheelset's dimensions kept."""
+        return WheelRailPair(wheel, self.rail_profile, self.laying_angle, self.gauge, self.flange_back_spacing,
+                             self.nominal_radius, self.taping_line_offset, self.gauge_point_depth)
+
     # ----------------------------------------------------------------- wheel, eq (9)
     def wheel_radius(self, y_w) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """r(y_w), r'(y_w), r''(y_w) [m, -, 1/m] of eq (9) from the table; NaN outside the wheel."""

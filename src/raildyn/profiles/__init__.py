@@ -1,6 +1,7 @@
 """Wheel and rail profiles: standard profiles by name and user profiles from files.
 
-``load_wheel("S1002")``, ``load_rail("UIC60")`` or a file path (see :mod:`raildyn.profiles.io`).
+``load_wheel("S1002")``, ``load_rail("UIC60")`` or a file path (see :mod:`raildyn.profiles.io`);
+``conical_wheel(conicity)``, the textbook cone.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from raildyn.errors import ScenarioError
 from raildyn.profiles.base import PiecewiseProfile, Profile, SplineProfile
 from raildyn.profiles.io import read_profile
 from raildyn.profiles.rail import uic60
-from raildyn.profiles.wheel import s1002
+from raildyn.profiles.wheel import conical_wheel, s1002
 
 #: standard profiles by name (upper case); each entry builds a new profile
 WHEEL_PROFILES = {"S1002": s1002}
@@ -46,5 +47,5 @@ def _load(spec, table: dict, kind: str, where: str) -> Profile:
     )
 
 
-__all__ = ["PiecewiseProfile", "Profile", "SplineProfile", "load_rail", "load_wheel", "read_profile",
+__all__ = ["PiecewiseProfile", "Profile", "SplineProfile", "conical_wheel", "load_rail", "load_wheel", "read_profile",
            "RAIL_PROFILES", "WHEEL_PROFILES", "s1002", "uic60"]

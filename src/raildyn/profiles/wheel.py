@@ -1,4 +1,5 @@
-"""Wheel profiles: the S1002 wheel (EN 13715 / UIC 510-2 "ORE S1002") from its analytic sections.
+"""Wheel profiles: the S1002 wheel (EN 13715 / UIC 510-2 "ORE S1002") from its analytic sections, and
+the textbook conical wheel.
 
 Coordinates (``tests/data/profiles.md`` (the profile definitions with their check values)): S [m] is lateral from the taping line, positive
 towards the field side (flange back at S = -70 mm, flange tip at S = -55 mm); F(S) [m] is the radius
@@ -12,8 +13,10 @@ the joins are the profile's ``breakpoints``. At S = -70 mm (flange back) F' is i
 
 from __future__ import annotations
 
+import numpy as np
+
+from raildyn.profiles.base import PiecewiseProfile, SplineProfile, arc_section, line_section, polynomial_section
 from raildyn.units import MM
-from raildyn.profiles.base import PiecewiseProfile, arc_section, line_section, polynomial_section
 
 # Section B coefficients (F = -BB S + CB S^2 - DB S^3 + EB S^4 - FB S^5 + GB S^6 - HB S^7 + IB S^8)
 _B = (0.0, -3.358537058e-2, 1.565681624e-3, -2.810427944e-5, 5.844240864e-8,
@@ -40,3 +43,11 @@ def s1002() -> PiecewiseProfile:
         line_section(1.364323640, -0.066666667),              # A: field-side chamfer
     ]
     return PiecewiseProfile("S1002", S1002_JOINS_MM, sections, scale=MM)
+
+
+def conical_wheel(conicity: float) -> SplineProfile:
+    """The textbook conical wheel: F(S) = -conicity S [m] on S in [-40 mm, 60 mm], its radius falling
+    linearly outwards with no flange (the wheelset of Klingel's kinematic oscillation and of the
+    linear stability's closed forms; a cubic spline through points on a line is that line)."""
+    s = np.linspace(-40.0 * MM, 60.0 * MM, 101)
+    return SplineProfile(f"cone {conicity:g}", s, -conicity * s)

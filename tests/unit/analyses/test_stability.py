@@ -33,14 +33,9 @@ CONICITY = 0.15
 
 def conical(scenario, conicity=CONICITY):
     """The scenario with conical wheels of ``conicity`` (radius falling linearly outwards, no flange)."""
-    from raildyn.contact import WheelRailPair
-    from raildyn.profiles import SplineProfile
+    from raildyn.profiles import conical_wheel
 
-    s = np.linspace(-40e-3, 60e-3, 101)
-    pair = scenario.pair
-    wheel = SplineProfile("cone", s, -conicity * s)
-    return dataclasses.replace(scenario, pair=WheelRailPair(wheel=wheel, rail=pair.rail_profile, laying_angle=pair.laying_angle,
-                                                            gauge=pair.gauge))
+    return dataclasses.replace(scenario, pair=scenario.pair.with_wheel(conical_wheel(conicity)))
 
 
 @pytest.fixture(scope="module")

@@ -6,7 +6,7 @@ import pytest
 
 from raildyn import OptionError
 from raildyn.contact.pair import WheelRailPair
-from raildyn.profiles import uic60
+from raildyn.profiles import conical_wheel, uic60
 
 MM = 1e-3
 LAYING_ANGLES = [0.0, 1 / 40, 1 / 20]
@@ -154,3 +154,17 @@ def test_flangeway_clearance_of_centred_wheelset():
 def test_bad_pair_options_raise_option_error():
     with pytest.raises(OptionError, match=r"laying_angle=-0.1 is not allowed"):
         WheelRailPair(laying_angle=-0.1)
+
+
+def test_with_wheel_keeps_the_rail_its_placing_and_the_wheelset_dimensions():
+    pair = WheelRailPair(laying_angle=1 / 20, gauge=1.432, flange_back_spacing=1.357, nominal_radius=0.45,
+                         taping_line_offset=0.069, gauge_point_depth=0.013)
+    cone = pair.with_wheel(conical_wheel(0.1))
+    for name in ("laying_angle", "gauge", "flange_back_spacing", "nominal_radius", "taping_line_offset",
+                 "gauge_point_depth", "taping_line"):
+        assert getattr(cone, name) == getattr(pair, name), name
+    assert cone.rail_profile is pair.rail_profile and cone.wheel_profile.name == "cone 0.1"
+    # the rail placed as before: the same surface b(y_r)
+    y = np.linspace(0.72, 0.74, 9)
+    assert np.all(np.isfinite(pair.rail_height(y)[0]))
+    assert np.array_equal(cone.rail_height(y), pair.rail_height(y))

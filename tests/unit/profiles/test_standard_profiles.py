@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from raildyn import ScenarioError
-from raildyn.profiles import load_rail, load_wheel, s1002, uic60
+from raildyn.profiles import conical_wheel, load_rail, load_wheel, s1002, uic60
 
 MM = 1e-3
 
@@ -100,3 +100,13 @@ def test_table_file_with_one_column_or_non_monotonic_y(tmp_path):
         load_rail(zigzag)
     with pytest.raises(ScenarioError, match=r"rail profile file 'missing\.csv' not found"):
         load_rail("missing.csv")
+
+
+@pytest.mark.parametrize("conicity", [0.05, 0.15, 0.3])
+def test_conical_wheel_is_the_line_f_equal_minus_conicity_s_without_flange(conicity):
+    cone = conical_wheel(conicity)
+    s = np.linspace(-40 * MM, 60 * MM, 1001)
+    f, slope, curvature = cone.evaluate(s)
+    assert np.allclose(f, -conicity * s, rtol=0, atol=1e-15)
+    assert np.allclose(slope, -conicity, rtol=0, atol=1e-12) and np.allclose(curvature, 0.0, atol=1e-9)
+    assert cone.domain == pytest.approx((-40 * MM, 60 * MM))

@@ -6,16 +6,10 @@ import pytest
 
 from raildyn.contact import WheelRailPair
 from raildyn.contact.analysis.conicity import equivalent_conicity, klingel_wavelength, rolling_radius_difference
-from raildyn.profiles import PiecewiseProfile, SplineProfile
+from raildyn.profiles import PiecewiseProfile, conical_wheel
 from raildyn.profiles.base import arc_section, line_section
 
 MM = 1e-3
-
-
-def conical_wheel(conicity):
-    """A wheel without flange whose radius falls linearly outwards: F(S) = -conicity S."""
-    s = np.linspace(-40 * MM, 60 * MM, 101)
-    return SplineProfile("cone", s, -conicity * s)
 
 
 def knife_rail(radius=5 * MM):
