@@ -29,7 +29,12 @@ load, and the lagged J is never exact (simulation.py switches it on there; docs/
 the measurements). The step size follows the usual controller on the error norm (exponent 1/3).
 J is estimated by finite differences, columns grouped by the sparsity pattern (columns touching
 disjoint rows share one evaluation), and re-estimated when a step is rejected with a Jacobian at
-least ``min_jacobian_age`` accepted steps old, and after ``jacobian_age`` accepted steps. An
+least ``min_jacobian_age`` accepted steps old, and after ``jacobian_age`` accepted steps. A stage's
+trial state can land far from the solution (a lagged matrix with a spurious unstable eigenvalue
+where a contact appears, I - h gamma J nearly singular): exceptions of ``trial_errors`` raised by f
+at a trial state (a wheelset turned beyond the contact search's range) reject the attempt like a
+non-finite error estimate -- a step five times shorter, and J re-estimated unless fresh -- instead
+of ending the integration; raised at an accepted state they propagate. An
 integration that continues another (the next stretch of a ramp-down, whose right-hand side changed
 with the speed) can start from that one's Jacobian, its age and its step size (``jacobian``,
 ``jacobian_age0``, ``first_step``) instead of estimating a new Jacobian and growing the step from
@@ -99,13 +104,15 @@ class ROS34PW2(OdeSolver):
     start with instead of an estimate at (t0, y0) (a previous integration's, ``jacobian_age0``
     accepted steps old), which any matrix may be for a W-method; ``time_derivative``: the stages
     take the h^2 f_t term (module docstring), f_t from f(t + ``time_difference_step``, y).
-    ``next_step``: the step size the controller proposes after the last step, or the one it had
-    proposed for it if the end of the interval shortened it (where an integration that continues
-    this one starts)."""
+    ``trial_errors``: exception classes that reject an attempt when a stage's trial state raises
+    them (module docstring). ``next_step``: the step size the controller proposes after the last
+    step, or the one it had proposed for it if the end of the interval shortened it (where an
+    integration that continues this one starts)."""
 
     def __init__(self, fun, t0, y0, t_bound, max_step=np.inf, rtol=1e-4, atol=1e-7, first_step=None,
                  jac_sparsity=None, jacobian_age=400, min_jacobian_age=50, difference_step=1.5e-8,
-                 jacobian=None, jacobian_age0=0, time_derivative=False, time_difference_step=1e-6):
+                 jacobian=None, jacobian_age0=0, time_derivative=False, time_difference_step=1e-6,
+                 trial_errors=()):
         super().__init__(fun, t0, y0, t_bound, vectorized=False)
         self.rtol, self.atol = rtol, np.broadcast_to(np.asarray(atol, dtype=float), self.y.shape)
         self.max_step = max_step
@@ -116,6 +123,7 @@ class ROS34PW2(OdeSolver):
         sparsity = np.ones((self.n, self.n), dtype=bool) if jac_sparsity is None else np.asarray(jac_sparsity, bool)
         self._sparsity = sparsity
         self._groups = column_groups(sparsity)
+        self.trial_errors, self._trial_error = tuple(trial_errors), None
         self.f = self.fun(self.t, self.y)
         if jacobian is None:
             self.J, self._age = self._jacobian(self.t, self.y, self.f), 0
@@ -139,6 +147,14 @@ class ROS34PW2(OdeSolver):
                 J[rows, column] = df[rows] / step[column]
         return J
 
+    def _trial(self, t, y):
+        """f at a stage's trial state; NaN (a rejected attempt) where it raises a trial error."""
+        try:
+            return self.fun(t, y)
+        except self.trial_errors as exc:
+            self._trial_failed, self._trial_error = True, exc
+            return np.full(self.n, np.nan)
+
     def _step_impl(self):
         t, y, f = self.t, self.y, self.f
         fresh = self._age == 0
@@ -156,9 +172,10 @@ class ROS34PW2(OdeSolver):
                 warnings.warn(f"Diagonal number {info} is exactly zero. Singular matrix.",
                               scipy.linalg.LinAlgWarning, stacklevel=2)
             self.nlu += 1
+            self._trial_failed = False
             k = np.zeros((4, self.n))
             for i in range(4):
-                stage_f = f if i == 0 else self.fun(t + STAGE_TIMES[i] * h, y + ALPHA[i, :i] @ k[:i])
+                stage_f = f if i == 0 else self._trial(t + STAGE_TIMES[i] * h, y + ALPHA[i, :i] @ k[:i])
                 stage = h * stage_f + h * (self.J @ (GAMMAS[i, :i] @ k[:i]))
                 if f_t is not None and TIME_GAMMAS[i]:
                     stage += (TIME_GAMMAS[i] * h * h) * f_t
@@ -168,14 +185,15 @@ class ROS34PW2(OdeSolver):
             error = np.sqrt(np.mean((((B - B_EMBEDDED) @ k) / scale) ** 2))
             if np.isfinite(error) and error <= 1.0:
                 break
-            if not fresh and self._age >= self.min_jacobian_age:
+            if not fresh and (self._age >= self.min_jacobian_age or self._trial_failed):
                 self.J = self._jacobian(t, y, f)
                 self._age, fresh = 0, True
             factor = _MIN_FACTOR if not np.isfinite(error) else max(_MIN_FACTOR, _SAFETY * error ** (-1 / 3))
             self.h = h * factor
             proposed = self.h
             if self.h < 1e-12:
-                return False, f"step size {self.h:.3g} s too small"
+                why = f" (the last trial state: {self._trial_error})" if self._trial_failed else ""
+                return False, f"step size {self.h:.3g} s too small{why}"
         self.t_old, self.y_old, self.f_old = t, y, f
         self.t, self.y = t + h, y_new
         self.f = self.fun(self.t, self.y)

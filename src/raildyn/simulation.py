@@ -219,9 +219,11 @@ class Integration:
         irregular track the stages' df/dt term (the rails move under the wheels with time); on a
         real track (irregular or flexible) a Jacobian re-estimated every REAL_TRACK_JACOBIAN_AGE
         accepted steps instead of 400, since the contact stiffnesses follow the fluctuating wheel
-        loads (the ideal track's runs keep their settings, and so their results)."""
+        loads (the ideal track's runs keep their settings, and so their results). On every track a
+        stage's trial state that the contact cannot take (ContactError: a wheelset turned beyond
+        the search's range) rejects the attempt instead of ending the run."""
         model = self.model
-        options = {"difference_step": atol}
+        options = {"difference_step": atol, "trial_errors": (ContactError,)}
         if model.irregular:
             options["time_derivative"] = True
         if model.irregular or model.track_states:

@@ -130,3 +130,47 @@ def test_time_derivative_lets_an_inexact_jacobian_follow_a_driven_stiff_mode():
     assert steps(1.0, False) == steps(1.0, True) < 120
     for factor in (0.8, 1.2):
         assert steps(factor, True) < 0.7 * steps(factor, False)
+
+
+class OffTrack(Exception):
+    """Raised by the right-hand side at a state it cannot evaluate (a wheelset beyond the contact
+    search's range)."""
+
+
+def test_a_trial_state_the_right_hand_side_cannot_take_rejects_the_attempt():
+    # y' = -50 (y - cos t) - sin t (y = cos t) with a matrix whose eigenvalue has the wrong sign (a
+    # spurious unstable mode) and I - h gamma J nearly singular at the first step (h = 0.2): the
+    # stages leave |y| <= 3, where f raises. As a trial error that is a rejected attempt, the
+    # matrix is re-estimated and the integration follows cos t; otherwise it ends the run
+    def f(t, y):
+        if abs(y[0]) > 3.0:
+            raise OffTrack(f"y = {y[0]:.3g}")
+        return -50.0 * (y - np.cos(t)) - np.sin(t)
+
+    def solve(trial_errors):
+        solver = ROS34PW2(f, 0.0, np.array([1.0]), 3.0, rtol=1e-6, atol=1e-8, first_step=0.2, max_step=0.2,
+                          jacobian=np.array([[11.4]]), jacobian_age0=1, jacobian_age=10**9, min_jacobian_age=10**9,
+                          trial_errors=trial_errors)
+        while solver.status == "running":
+            solver.step()
+        return solver
+
+    with pytest.raises(OffTrack):
+        solve(())
+    solver = solve((OffTrack,))
+    assert solver.status == "finished" and abs(solver.y[0] - np.cos(3.0)) < 1e-5
+    assert solver.njev >= 1          # the rejected attempt re-estimated the wrong matrix
+    # at an accepted state the error is the run's: here the initial one
+    with pytest.raises(OffTrack):
+        ROS34PW2(f, 0.0, np.array([4.0]), 1.0, trial_errors=(OffTrack,))
+    # a right-hand side that refuses every state after the first: the steps shrink to nothing, and
+    # the failure names the trial error
+
+    def refusing(t, y):
+        if t > 0.0:
+            raise OffTrack(f"no state at t = {t:.3g} s")
+        return f(t, y)
+
+    solver = ROS34PW2(refusing, 0.0, np.array([1.0]), 1.0, trial_errors=(OffTrack,))
+    message = solver.step()
+    assert solver.status == "failed" and "too small (the last trial state: no state at t = " in message
