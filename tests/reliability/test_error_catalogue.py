@@ -289,17 +289,21 @@ def _stopped_runs(c: Collector, tmp: Path, monkeypatch):
 
     original = VehicleModel.accelerations
 
-    def after(time: float, exception):
+    def after(time: float, exception, sampled_only: bool = False):
         """accelerations raising ``exception`` beyond ``time`` [s]: during the integration (the
-        static equilibrium is solved at t = 0)."""
+        static equilibrium is solved at t = 0); ``sampled_only``: at the states of the solution
+        that are sampled for the results only (a stage's trial state that the contact cannot take
+        is a rejected step, not a stopped run)."""
         def accelerations(self, t, state, record=None):
-            if t > time:
+            if t > time and (record is not None or not sampled_only):
                 raise exception
             return original(self, t, state, record)
         return accelerations
 
     with monkeypatch.context() as patch:
         patch.setattr(VehicleModel, "accelerations", after(0.01, KeyboardInterrupt()))
+        run()
+        patch.setattr(VehicleModel, "accelerations", after(0.01, ContactError("no root of eq (47)"), sampled_only=True))
         run()
         patch.setattr(VehicleModel, "accelerations", after(0.01, ContactError("no root of eq (47)")))
         run()
