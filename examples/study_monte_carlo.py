@@ -13,15 +13,14 @@ simulated), several minutes of wall time; on two cores the study takes about an 
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 
 import raildyn
 from raildyn.plotting import save_figure
-from raildyn.study.plots import save_study_figures
 from raildyn.units import MM
+from study_s_curve import run_study   # the same command line (this folder)
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "studies" / "straight_irregular_seeds.yaml"
@@ -49,16 +48,7 @@ def envelope_figure(study):
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--study", default=str(STUDY), help="study file (default %(default)s)")
-    parser.add_argument("--out", help="study folder (default results/straight_irregular_seeds)")
-    parser.add_argument("--workers", type=int, help="worker processes of the local cluster (default: the cores)")
-    parser.add_argument("--scheduler", help="address of a running Dask scheduler")
-    parser.add_argument("--resume", action="store_true", help="make only the runs the folder lacks")
-    args = parser.parse_args()
-    summary = raildyn.Study(args.study, out=args.out, workers=args.workers, scheduler=args.scheduler,
-                            resume=args.resume, progress=True).run()
-    save_study_figures(summary.folder)
+    summary = run_study(__doc__.splitlines()[0], STUDY, "results/straight_irregular_seeds")
     study = raildyn.load_study(summary.folder)
     completed = study.isel(run=np.flatnonzero(study["status"].values == "completed"))
     print(f"{completed.sizes['run']} of {study.sizes['run']} runs completed")

@@ -23,10 +23,13 @@ ROOT = Path(__file__).resolve().parents[1]
 STUDY = ROOT / "studies" / "s_curve_speed_friction.yaml"
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--study", default=str(STUDY), help="study file (default %(default)s)")
-    parser.add_argument("--out", help="study folder (default results/s_curve_speed_friction)")
+def run_study(description: str, study: Path, default_out: str):
+    """Make the study of an example's command line (--study, default ``study``; --out, default
+    ``default_out``; --workers or --scheduler; --resume) and write its figures (those of
+    ``raildyn plot``); returns the :class:`raildyn.study.StudySummary`. study_monte_carlo.py uses it too."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--study", default=str(study), help="study file (default %(default)s)")
+    parser.add_argument("--out", help=f"study folder (default {default_out})")
     parser.add_argument("--workers", type=int, help="worker processes of the local cluster (default: the cores)")
     parser.add_argument("--scheduler", help="address of a running Dask scheduler")
     parser.add_argument("--resume", action="store_true", help="make only the runs the folder lacks")
@@ -35,6 +38,11 @@ def main() -> None:
                             resume=args.resume, progress=True).run()
     for path in save_study_figures(summary.folder):
         print(f"figure written to {path}")
+    return summary
+
+
+def main() -> None:
+    summary = run_study(__doc__.splitlines()[0], STUDY, "results/s_curve_speed_friction")
     study = raildyn.load_study(summary.folder)
     table = study[["max_abs wheelset_1.left.Y/Q [-]", "max_abs wheelset_1.right.Y/Q [-]"]].to_dataframe()
     print(table.to_string())
