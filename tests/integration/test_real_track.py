@@ -6,6 +6,8 @@ fluctuate at the frequencies V / wavelength of the level irregularity; the flexi
 flange impact's peak Q at the S-curve's abrupt entry; and a track without irregularities is the
 perfect track to the bit."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -131,13 +133,12 @@ def test_wagon_runs_cleanly_on_irregular_flexible_track(method, speed_kmh):
             assert np.std(Q) > 1e-3 * load                   # the irregularities load and unload the wheels
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("speed_kmh, duration", [(120, 2.5)])
-def test_wheel_load_fluctuates_at_the_level_irregularitys_frequencies(speed_kmh, duration):
-    """Level irregularities only, wavelengths 6-12 m: the wheel load's fluctuation (wheelset 1,
-    left) has 70 % of its power between V / 12 m and V / 6 m (one frequency bin of tolerance),
-    and its spectrum peaks where the level under that wheel does. At 40 km/h (6 s) only 48 % of
-    the power lay in that band (0.9-1.9 Hz), the rest not yet explained: not asserted."""
+def wheel_load_spectrum(speed_kmh: float, duration: float):
+    """The wagon on straight track with ERRI B176 high level irregularities alone, wavelengths
+    6-12 m: the wheel load's power spectrum (wheelset 1, left; Hann window, after 0.3 s) and the
+    level's under that wheel (at s = start + V t + its x along the vehicle) on the same frequencies
+    [Hz], the share of the load's power between V / 12 m and V / 6 m (one frequency bin of
+    tolerance; of the power between one bin and 30 Hz) and the bin [Hz]."""
     vehicle = Vehicle.from_yaml(WAGON)
     shortest, longest = 6.0, 12.0
     level = realise("ERRI-B176-high", 2, (shortest, longest), ["level"], length=1000.0)
@@ -148,18 +149,47 @@ def test_wheel_load_fluctuates_at_the_level_irregularitys_frequencies(speed_kmh,
     time = run["time [s]"]
     settled = time > 0.3
     Q = run["wheelset_1.left.Q [N]"][settled]
-    step = time[1] - time[0]
-    frequency = np.fft.rfftfreq(Q.size, step)
-    power = np.abs(np.fft.rfft((Q - Q.mean()) * np.hanning(Q.size))) ** 2
+    frequency = np.fft.rfftfreq(Q.size, time[1] - time[0])
+    window = np.hanning(Q.size)
+    power = np.abs(np.fft.rfft((Q - Q.mean()) * window)) ** 2
     resolution = frequency[1]
     band = (frequency >= speed / longest - resolution) & (frequency <= speed / shortest + resolution)
     considered = (frequency > resolution) & (frequency < 30.0)
-    assert power[band].sum() > 0.7 * power[considered].sum()
-    # the level under wheelset 1 (at s = start + V t + its x along the vehicle) as time passes
+    power = np.where(considered, power, 0.0)
     s = 30.0 + speed * time[settled] + next(body.x for body in vehicle.bodies if body.name == "wheelset_1")
     excitation = level.components(s)[1]
-    excited = np.abs(np.fft.rfft((excitation - excitation.mean()) * np.hanning(Q.size))) ** 2
-    assert abs(frequency[np.argmax(power * considered)] - frequency[np.argmax(excited)]) <= 1.5 * resolution
+    excited = np.abs(np.fft.rfft((excitation - excitation.mean()) * window)) ** 2
+    return frequency, power, excited, power[band].sum() / power.sum(), resolution
+
+
+@pytest.mark.slow
+def test_wheel_load_follows_the_level_at_120_kmh():
+    """At 120 km/h the band, 2.8-5.6 Hz, lies above the car body's modes: 70 % of the wheel load's
+    power is in it, and its spectrum peaks where the level under that wheel does."""
+    frequency, power, excited, share, resolution = wheel_load_spectrum(120, 2.5)
+    assert share > 0.7
+    assert abs(frequency[np.argmax(power)] - frequency[np.argmax(excited)]) <= 1.5 * resolution
+
+
+def test_wheel_load_follows_the_level_at_40_kmh_and_peaks_at_the_car_body_bounce():
+    """At 40 km/h the band, 0.93-1.85 Hz, holds the car body's bounce: 70 % of the wheel load's
+    power is in the band (97 % measured), and the spectrum peaks at the bounce frequency, of the
+    body (32 t) on the secondary springs (4 x 430 kN/m) in series with the primary ones
+    (8 x 1220 kN/m): 1.08 Hz, where the level's own spectrum under the wheel peaks elsewhere
+    (1.40 Hz) -- the wheel load is the level filtered by the vehicle."""
+    vehicle = Vehicle.from_yaml(WAGON)
+    body = next(b for b in vehicle.bodies if b.name == "car_body")
+    def vertical(kind):   # the bushings' vertical stiffnesses [N/m] summed (they act in parallel)
+        return sum(e.stiffness[2] for e in vehicle.elements if type(e).__name__ == "Bushing" and f".{kind}" in e.name)
+
+    secondary, primary = vertical("secondary."), vertical("primary_")
+    assert (secondary, primary) == (4 * 430e3, 8 * 1220e3)
+    bounce = math.sqrt(secondary * primary / (secondary + primary) / body.mass) / (2 * math.pi)
+    frequency, power, excited, share, resolution = wheel_load_spectrum(40, 6.0)
+    speed = 40 / 3.6
+    assert speed / 12.0 < bounce < speed / 6.0
+    assert share > 0.7
+    assert abs(frequency[np.argmax(power)] - bounce) <= 1.5 * resolution
 
 
 def test_jacobian_sparsity_covers_the_rail_masses_dependences():
