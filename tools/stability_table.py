@@ -19,15 +19,6 @@ import raildyn
 from raildyn.profiles import conical_wheel
 
 
-#: the words of the names of the modes that hunt ("<body> <degree of freedom>")
-LATERAL = ("lateral", "yaw", "kinematic", "sway")
-
-
-def least_damped_lateral(speed_modes):
-    """The least damped of a speed's lateral modes (LATERAL)."""
-    return min((m for m in speed_modes.modes if any(word in m.name for word in LATERAL)), key=lambda m: m.damping_ratio)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="manchester_stability.png", help="figure file")
@@ -45,7 +36,7 @@ def main() -> None:
         critical = result.critical_speed
         print(f"{conicity:9.2f} {critical if critical is not None else float('nan'):21.2f} "
               f"{3.6 * critical if critical is not None else float('nan'):8.1f}  {result.critical_mode}", flush=True)
-        axes[0].plot([s.speed for s in result.sweep], [least_damped_lateral(s).damping_ratio for s in result.sweep],
+        axes[0].plot([s.speed for s in result.sweep], [s.least_damped_lateral.damping_ratio for s in result.sweep],
                      label=f"conicity {conicity:g}")
         if critical is not None:
             axes[0].axvline(critical, color=axes[0].get_lines()[-1].get_color(), ls="--", lw=0.8)

@@ -123,7 +123,7 @@ class ROS34PW2(OdeSolver):
         sparsity = np.ones((self.n, self.n), dtype=bool) if jac_sparsity is None else np.asarray(jac_sparsity, bool)
         self._sparsity = sparsity
         self._groups = column_groups(sparsity)
-        self.trial_errors, self._trial_error = tuple(trial_errors), None
+        self.trial_errors, self._trial_failed, self._trial_error = tuple(trial_errors), False, None
         self.f = self.fun(self.t, self.y)
         if jacobian is None:
             self.J, self._age = self._jacobian(self.t, self.y, self.f), 0

@@ -18,7 +18,7 @@ from raildyn.simulation import simulate
 from raildyn.track import Straight, Track
 from raildyn.track.flexibility import TrackFlexibility
 from raildyn.track.irregularities import realise
-from raildyn.vehicle import Vehicle
+from raildyn.vehicle import Bushing, Vehicle
 
 PAIR = WheelRailPair(laying_angle=1 / 40)
 WAGON = "vehicles/manchester_wagon.yaml"
@@ -180,7 +180,7 @@ def test_wheel_load_follows_the_level_at_40_kmh_and_peaks_at_the_car_body_bounce
     vehicle = Vehicle.from_yaml(WAGON)
     body = next(b for b in vehicle.bodies if b.name == "car_body")
     def vertical(kind):   # the bushings' vertical stiffnesses [N/m] summed (they act in parallel)
-        return sum(e.stiffness[2] for e in vehicle.elements if type(e).__name__ == "Bushing" and f".{kind}" in e.name)
+        return sum(e.stiffness[2] for e in vehicle.elements if isinstance(e, Bushing) and f".{kind}" in e.name)
 
     secondary, primary = vertical("secondary."), vertical("primary_")
     assert (secondary, primary) == (4 * 430e3, 8 * 1220e3)

@@ -65,6 +65,9 @@ _BISECTIONS = 8
 _PHASES = (np.arange(16) + 0.5) * 2 * np.pi / 16
 
 _DOF = ("longitudinal", "lateral", "bounce", "roll", "pitch", "yaw")
+#: the words naming the lateral modes, the ones that hunt: the wheelsets' and bogies' lateral, yaw
+#: and kinematic modes and the car body's sways (:meth:`LinearStability._name`)
+LATERAL_MODE_WORDS = ("lateral", "yaw", "kinematic", "sway")
 
 
 @dataclass
@@ -104,6 +107,14 @@ class SpeedModes:
         """The least damped mode, neutral modes (|sigma| below _NEUTRAL: an undamped suspension
         mode, whose sign is round-off) left aside."""
         return next((m for m in self.modes if abs(m.eigenvalue.real) > _NEUTRAL), self.modes[0])
+
+    @property
+    def least_damped_lateral(self) -> Mode:
+        """The least damped of the lateral modes (:data:`LATERAL_MODE_WORDS`): the wagon's least damped
+        mode of all is the bogies' longitudinal one on their traction links (1.1 Hz, 0.01-0.5 % of
+        critical at every speed), which hides how the hunting modes approach their critical speed."""
+        return min((m for m in self.modes if any(word in m.name for word in LATERAL_MODE_WORDS)),
+                   key=lambda m: m.damping_ratio)
 
     def to_dict(self) -> dict:
         return {"speed [m/s]": self.speed, "modes": [m.to_dict() for m in self.modes]}
